@@ -13,10 +13,10 @@
 #include "ugvwatch/config/load.hpp"
 #include "ugvwatch/daemon/daemon.hpp"
 #include "ugvwatch/sim/recording_synthesizer.hpp"
+#include "ugvwatch/sim/scene_camera.hpp"
 #include "ugvwatch/sim/scene_scan_source.hpp"
 #include "ugvwatch/sim/scene_simulator.hpp"
 #include "ugvwatch/sim/simulated_sensor.hpp"
-#include "ugvwatch/vision/frame_synthesis.hpp"
 
 namespace {
 
@@ -68,45 +68,21 @@ const fs::path& recording(double seconds) {
 }
 
 // The same scene seen by a simulated camera: real pedestrians composited where its people stand.
-namespace syn = vision::synthesis;
-
-// Built once (cut out of OpenCV's sample video: seconds), before any timing starts.
-const syn::SpriteLibrary& sprites() {
-  static const syn::SpriteLibrary library = [] {
-    const auto video = syn::find_opencv_sample("vtest.avi");
-    if (!video) throw std::runtime_error("vtest.avi (Debian package opencv-doc) is not installed");
-    return syn::SpriteLibrary::load_or_build(*video, fs::temp_directory_path() / "ugvwatch-bench-sprites");
-  }();
+// The sprites are cut out of OpenCV's sample video once (seconds), before any timing starts.
+std::shared_ptr<const vision::synthesis::SpriteLibrary> sprites() {
+  static const auto library = sim::load_sample_sprites(fs::temp_directory_path() / "ugvwatch-bench-sprites");
   return library;
 }
 
 std::unique_ptr<camera::Camera> scene_camera(const config::Config& config, std::int64_t boot_ns, double fps,
                                              camera::CameraCallbacks callbacks) {
-  auto synthesizer = std::make_shared<syn::FrameSynthesizer>(
-      vision::CameraModel(config.calibration, cv::Size(config.camera.width, config.camera.height)), sprites(),
-      syn::load_backgrounds(cv::Size(config.camera.width, config.camera.height), syn::default_background_names()));
+  auto renderer = std::make_shared<sim::SceneFrameRenderer>(config.calibration, config.camera.width,
+                                                            config.camera.height, sprites());
   auto scene = std::make_shared<sim::SceneSimulator>(sim::ScenarioKind::gym_moving, 3);
   return std::make_unique<camera::SimulatedCamera>(
       fps,
-      [synthesizer, scene, boot_ns](std::int64_t exposure_ns, Frame& frame) {
-        const auto truth = scene->scan_at(std::max<std::int64_t>(0, exposure_ns - boot_ns));
-        std::vector<syn::SyntheticPerson> people;
-        for (const auto& p : truth.people) {
-          syn::SyntheticPerson person;
-          person.x_m = p.position_laser.x;
-          person.y_m = p.position_laser.y;
-          person.height_m = p.height_m;
-          person.sprite = static_cast<std::size_t>(p.id);
-          people.push_back(person);
-        }
-        syn::FrameConditions conditions;
-        conditions.pitch_rad = truth.robot.attitude.pitch_rad;
-        cv::Mat image;
-        synthesizer->render(people, 0, conditions, image);
-        frame.width = image.cols;
-        frame.height = image.rows;
-        frame.stride = image.cols;
-        frame.pixels.assign(image.data, image.data + image.total());
+      [renderer, scene, boot_ns](std::int64_t exposure_ns, Frame& frame) {
+        renderer->render(scene->scan_at(std::max<std::int64_t>(0, exposure_ns - boot_ns)), frame.seq, frame);
       },
       std::move(callbacks));
 }

@@ -12,3 +12,10 @@ ugvwatch_add_module(ugvwatch_sim_scene
     scene/scenarios.cpp
     scene/scene_simulator.cpp
   PUBLIC_LIBS ugvwatch_common)
+
+# A camera's view of a simulated scene (semi-synthetic frames), and that camera served over GigE
+# Vision by Aravis' fake camera for `ugvwatch sim --camera`.
+ugvwatch_add_module(ugvwatch_sim_camera
+  SOURCES
+    camera/scene_frame_renderer.cpp
+  PUBLIC_LIBS ugvwatch_sim_scene ugvwatch_vision_synthesis ugvwatch_config)

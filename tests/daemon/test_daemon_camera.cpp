@@ -8,12 +8,11 @@
 #include "daemon_rig.hpp"
 #include "ugvwatch/camera/simulated_camera.hpp"
 #include "ugvwatch/common/clock.hpp"
+#include "ugvwatch/sim/scene_camera.hpp"
 #include "ugvwatch/sim/scene_simulator.hpp"
-#include "ugvwatch/vision/frame_synthesis.hpp"
 
 using namespace ugvwatch;
 using namespace std::chrono_literals;
-namespace syn = vision::synthesis;
 
 namespace {
 
@@ -23,11 +22,14 @@ constexpr std::uint64_t kSeed = 4;
 constexpr std::int64_t kSceneStartNs = 30'000'000'000;
 constexpr double kFps = 30.0;
 
-const syn::SpriteLibrary& sprites() {
-  static const syn::SpriteLibrary library = [] {
-    const auto video = syn::find_opencv_sample("vtest.avi");
-    if (!video) FAIL("vtest.avi of OpenCV's sample data (Debian package opencv-doc) is not installed");
-    return syn::SpriteLibrary::load_or_build(*video, std::filesystem::path(UGVWATCH_TEST_CACHE) / "sprites");
+std::shared_ptr<const vision::synthesis::SpriteLibrary> sprites() {
+  static const auto library = [] {
+    try {
+      return sim::load_sample_sprites(std::filesystem::path(UGVWATCH_TEST_CACHE) / "sprites");
+    } catch (const std::exception& e) {
+      FAIL(e.what());
+      throw;
+    }
   }();
   return library;
 }
@@ -43,34 +45,16 @@ TEST_CASE("daemon: laser and simulated camera, paired, classified and fused into
   config.laser.address.endpoint.port = sensor.port();
 
   // The camera renders the scene as it is at the middle of each exposure.
-  const vision::CameraModel camera_model(config.calibration, cv::Size(config.camera.width, config.camera.height));
-  const syn::FrameSynthesizer synthesizer(camera_model, sprites(),
-                                          syn::load_backgrounds(cv::Size(752, 480), syn::default_background_names()));
+  const auto renderer = std::make_shared<sim::SceneFrameRenderer>(config.calibration, config.camera.width,
+                                                                  config.camera.height, sprites());
   auto scene = std::make_shared<sim::SceneSimulator>(kScene, kSeed);
   daemon::DaemonOptions options;
   options.camera_factory = [&](camera::CameraCallbacks callbacks) -> std::unique_ptr<camera::Camera> {
     return std::make_unique<camera::SimulatedCamera>(
         kFps,
-        [&, scene](std::int64_t exposure_ns, Frame& frame) {
+        [renderer, scene, boot_ns](std::int64_t exposure_ns, Frame& frame) {
           const auto truth = scene->scan_at(kSceneStartNs + std::max<std::int64_t>(0, exposure_ns - boot_ns));
-          std::vector<syn::SyntheticPerson> people;
-          for (const auto& p : truth.people) {
-            syn::SyntheticPerson s;
-            s.x_m = p.position_laser.x;
-            s.y_m = p.position_laser.y;
-            s.height_m = p.height_m;
-            s.sprite = static_cast<std::size_t>(p.id);
-            people.push_back(s);
-          }
-          syn::FrameConditions conditions;
-          conditions.pitch_rad = truth.robot.attitude.pitch_rad;
-          conditions.seed = frame.seq;
-          cv::Mat image;
-          synthesizer.render(people, 0, conditions, image);
-          frame.width = image.cols;
-          frame.height = image.rows;
-          frame.stride = image.cols;
-          frame.pixels.assign(image.data, image.data + image.total());
+          renderer->render(truth, frame.seq, frame);
         },
         std::move(callbacks));
   };
