@@ -13,7 +13,7 @@ struct TrackerParams {
   double process_noise_mps2 = 2.0;    // standard deviation of the white acceleration
   double measurement_noise_m = 0.10;  // standard deviation of a detection's x and y
   // Not in the configuration:
-  double gate_probability = 0.99;        // of the chi-square (2 dof) Mahalanobis gate
+  double gate_probability = 0.999;       // of the chi-square (2 dof) Mahalanobis gate
   double initial_speed_sigma_mps = 1.5;  // velocity uncertainty of a new track (walking people)
   friend bool operator==(const TrackerParams&, const TrackerParams&) = default;
 };
@@ -26,7 +26,7 @@ struct TrackerParams {
 void validate(const TrackerParams& params);
 
 // The squared Mahalanobis distance below which a detection passes the gate: the chi-square
-// quantile for 2 degrees of freedom, -2 ln(1 - gate_probability) (9.21 for 0.99).
+// quantile for 2 degrees of freedom, -2 ln(1 - gate_probability) (13.8 for 0.999).
 [[nodiscard]] double gate_threshold(const TrackerParams& params);
 
 }  // namespace ugvwatch::tracking

@@ -42,7 +42,8 @@ struct TrackingScenarioResult {
   ClearMotCounts tracker_with_odometry;
 };
 
-// gym_static, gym_moving and outdoor_moving, seed 101, 2000 scans each.
+// Seed 101: gym_static for 2000 scans (50 s), gym_moving and outdoor_moving for 8000 (200 s, so
+// that the robot turns). About 11 s of one core in a RelWithDebInfo build.
 [[nodiscard]] std::vector<TrackingScenario> default_tracking_scenarios();
 
 // Throws what the tracker, the detector or the simulator throw (none for valid settings).

@@ -38,9 +38,11 @@ std::string fixed(double value, int decimals) {
 }  // namespace
 
 std::vector<TrackingScenario> default_tracking_scenarios() {
+  // The moving robots drive straight for the first 70 to 80 s; 200 s include their turns, where
+  // odometry matters.
   return {{sim::ScenarioKind::gym_static, 101, 2000},
-          {sim::ScenarioKind::gym_moving, 101, 2000},
-          {sim::ScenarioKind::outdoor_moving, 101, 2000}};
+          {sim::ScenarioKind::gym_moving, 101, 8000},
+          {sim::ScenarioKind::outdoor_moving, 101, 8000}};
 }
 
 TrackingScenarioResult evaluate_tracking(const TrackingScenario& scenario, const laser::Model& model,
@@ -113,7 +115,7 @@ evaluation::Table tracking_table(std::span<const TrackingScenarioResult> results
   }
   table.note = fmt::format(
       "Match threshold {} m; a person counts as ground truth with >= {} beams on them; humans are "
-      "clusters with P_laser >= {}. Tracker: gate {} m and chi-square {:.0f}%, confirm after {} hits "
+      "clusters with P_laser >= {}. Tracker: gate {} m and chi-square {:.1f}%, confirm after {} hits "
       "in a row, delete after {} misses, process noise {} m/s^2, measurement noise {} m.",
       settings.match_threshold_m, settings.min_visible_beams, settings.human_threshold,
       settings.tracker.gate_distance_m, 100.0 * settings.tracker.gate_probability,
