@@ -1,5 +1,6 @@
 #include "ugvwatch/pipeline/scan_frame_synchronizer.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <utility>
 
@@ -18,6 +19,11 @@ void ScanFrameSynchronizer::push_scan(Scan& scan, std::int64_t now_ns) {
 }
 
 void ScanFrameSynchronizer::push_frame(Frame& frame) {
+  if (last_frame_ns_ && frame.host_ns > *last_frame_ns_) {
+    intervals_[interval_count_ % kIntervals] = frame.host_ns - *last_frame_ns_;
+    ++interval_count_;
+  }
+  last_frame_ns_ = frame.host_ns;
   if (frames_.size() >= options_.max_frames) {
     if (!frames_.front().used) ++counters_.frames_unused;
     spare_frames_.push_back(std::move(frames_.front().frame));
@@ -47,11 +53,27 @@ ScanFrameSynchronizer::Buffered* ScanFrameSynchronizer::nearest_frame(std::int64
   return best;
 }
 
+std::optional<std::int64_t> ScanFrameSynchronizer::shortest_frame_interval() const {
+  if (interval_count_ == 0) return std::nullopt;
+  const auto n = std::min(interval_count_, kIntervals);
+  return *std::min_element(intervals_.begin(), intervals_.begin() + static_cast<std::ptrdiff_t>(n));
+}
+
+bool ScanFrameSynchronizer::settled(std::int64_t stamp) const {
+  if (frames_.empty()) return false;
+  const auto newest = frames_.back().frame.host_ns;
+  if (newest >= stamp) return true;
+  // The next frame comes at newest + interval or later; it cannot be nearer than the newest when
+  // newest + interval - stamp >= stamp - newest.
+  const auto interval = shortest_frame_interval();
+  return interval && 2 * (stamp - newest) <= *interval;
+}
+
 std::optional<ScanFrameSynchronizer::Pair> ScanFrameSynchronizer::ready(std::int64_t now_ns) {
   if (scans_.empty()) return std::nullopt;
   auto& head = scans_.front();
   const auto stamp = head.scan.host_ns;
-  const bool settled_by_frame = !frames_.empty() && frames_.back().frame.host_ns >= stamp + options_.tolerance_ns;
+  const bool settled_by_frame = settled(stamp);
   const bool waited_out = now_ns - head.arrived_ns >= options_.max_wait_ns;
   if (camera_live_ && !settled_by_frame && !waited_out) return std::nullopt;
 

@@ -37,7 +37,7 @@ SyncOptions options() {
 }
 }  // namespace
 
-TEST_CASE("sync: a scan takes the nearest frame once a later frame settles it", "[pipeline][sync]") {
+TEST_CASE("sync: a frame stamped after the scan settles it: no later frame can be nearer", "[pipeline][sync]") {
   ScanFrameSynchronizer sync(options());
   sync.set_camera_live(true);
   for (auto [t, seq] : {std::pair{990 * ms, 1}, {1007 * ms, 2}}) {
@@ -46,17 +46,73 @@ TEST_CASE("sync: a scan takes the nearest frame once a later frame settles it", 
   }
   auto s = scan_at(1000 * ms, 10);
   sync.push_scan(s, 1025 * ms);
-  // Frames at 990 and 1007: 1007 is nearest (7 ms) but nothing at or after 1008 yet: wait.
-  CHECK_FALSE(sync.ready(1026 * ms));
-  auto late = frame_at(1024 * ms, 3);
-  sync.push_frame(late);
-  const auto pair = sync.ready(1027 * ms);
+  // 1007 is nearest (7 ms, against 10 ms for 990); frames come in stamp order, so nothing nearer
+  // can follow it.
+  const auto pair = sync.ready(1025 * ms);
   REQUIRE(pair);
   CHECK(pair->scan->seq == 10);
   REQUIRE(pair->frame != nullptr);
   CHECK(pair->frame->seq == 2);
   sync.release_head();
   CHECK(sync.counters().paired == 1);
+  CHECK(sync.counters().waited_out == 0);
+}
+
+TEST_CASE("sync: a scan waits while the next frame, a frame interval on, could still be nearer", "[pipeline][sync]") {
+  ScanFrameSynchronizer sync(options());
+  sync.set_camera_live(true);
+  // 30 fps: frames 33 ms apart.
+  for (auto [t, seq] : {std::pair{934 * ms, 1}, {967 * ms, 2}}) {
+    auto f = frame_at(t, seq);
+    sync.push_frame(f);
+  }
+  auto s = scan_at(985 * ms, 10);  // 18 ms after 967; the next frame, at 1000 or later, may be 15 ms away
+  sync.push_scan(s, 1010 * ms);
+  CHECK_FALSE(sync.ready(1011 * ms));
+  auto next = frame_at(1000 * ms, 3);
+  sync.push_frame(next);
+  const auto pair = sync.ready(1012 * ms);
+  REQUIRE(pair);
+  CHECK(pair->frame == nullptr);  // 15 ms: outside the 8 ms tolerance, so laser only
+  sync.release_head();
+  CHECK(sync.counters().laser_only == 1);
+  CHECK(sync.counters().waited_out == 0);
+}
+
+TEST_CASE("sync: a frame just before the scan settles it when the next one would be farther", "[pipeline][sync]") {
+  ScanFrameSynchronizer sync(options());
+  sync.set_camera_live(true);
+  for (auto [t, seq] : {std::pair{934 * ms, 1}, {967 * ms, 2}}) {
+    auto f = frame_at(t, seq);
+    sync.push_frame(f);
+  }
+  // 5 ms after 967: the next frame comes 33 ms after 967 at the earliest, 28 ms after the scan.
+  auto s = scan_at(972 * ms, 10);
+  sync.push_scan(s, 997 * ms);
+  const auto pair = sync.ready(997 * ms);
+  REQUIRE(pair);
+  REQUIRE(pair->frame != nullptr);
+  CHECK(pair->frame->seq == 2);
+  sync.release_head();
+  // Exactly half an interval after the newest frame is still settled (the earlier frame wins a tie).
+  auto tie = scan_at(967 * ms + 33 * ms / 2, 11);
+  sync.push_scan(tie, 1009 * ms);
+  CHECK(sync.ready(1009 * ms));
+}
+
+TEST_CASE("sync: without a known frame interval a scan after the newest frame waits", "[pipeline][sync]") {
+  ScanFrameSynchronizer sync(options());
+  sync.set_camera_live(true);
+  auto only = frame_at(998 * ms, 1);
+  sync.push_frame(only);
+  auto s = scan_at(1000 * ms, 10);
+  sync.push_scan(s, 1025 * ms);
+  CHECK_FALSE(sync.ready(1026 * ms));  // one frame: the camera's rate is not known yet
+  auto later = frame_at(1004 * ms, 2);
+  sync.push_frame(later);
+  const auto pair = sync.ready(1027 * ms);
+  REQUIRE(pair);
+  CHECK(pair->frame->seq == 1);  // 2 ms against 4 ms
 }
 
 TEST_CASE("sync: no frame within tolerance gives a laser-only scan after the wait", "[pipeline][sync]") {
@@ -118,10 +174,7 @@ TEST_CASE("sync: a fast camera's surplus frames are discarded and counted", "[pi
   CHECK(sync.counters().frames_overflow == 12);
   auto s = scan_at(990 * ms, 1);
   sync.push_scan(s, 1015 * ms);
-  CHECK_FALSE(sync.ready(1015 * ms));  // the newest frame (995) does not yet settle 990 + 8
-  auto settling = frame_at(1000 * ms, 99);
-  sync.push_frame(settling);
-  const auto pair = sync.ready(1015 * ms);
+  const auto pair = sync.ready(1015 * ms);  // the newest frame (995) is after the scan: settled
   REQUIRE(pair);
   CHECK(pair->frame->host_ns == 990 * ms);
 }

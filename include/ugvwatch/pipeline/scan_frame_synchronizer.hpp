@@ -3,9 +3,11 @@
 // Waiting policy, per scan and in scan order (scans are never reordered):
 //   - The scan's partner is the buffered frame whose exposure stamp is nearest to the scan's stamp,
 //     if it lies within `tolerance` (default: half a frame period).
-//   - A scan is released as soon as its partner is settled: a frame stamped at or after
-//     scan stamp + tolerance has arrived (frames come in stamp order, so no nearer one can follow),
-//     or the camera is not live (off, down, stale, or its recording ended).
+//   - A scan is released as soon as its partner is settled, i.e. no frame still to come can be
+//     nearer: frames come in stamp order, so that is the case once a frame stamped at or after the
+//     scan has arrived, or once the newest frame is so close before the scan that even the next
+//     one, due no sooner than the shortest of the recent frame intervals, would be farther. It is
+//     also released at once when the camera is not live (off, down, stale, or its recording ended).
 //   - Otherwise the scan waits, but never longer than `max_wait` after it arrived; then it is
 //     released with the best frame so far, or alone (laser only).
 //   - Frames too old to pair with any waiting or future scan are discarded; at most `max_frames`
@@ -14,6 +16,7 @@
 // time of the event being replayed, so a replay pairs exactly as the live run did.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <deque>
 #include <optional>
@@ -79,6 +82,14 @@ class ScanFrameSynchronizer {
 
   void discard_old_frames();
   Buffered* nearest_frame(std::int64_t stamp_ns);
+  [[nodiscard]] bool settled(std::int64_t stamp_ns) const;
+  [[nodiscard]] std::optional<std::int64_t> shortest_frame_interval() const;
+
+  // Stamp differences of the last frames: how soon the next frame can come at the earliest.
+  static constexpr std::size_t kIntervals = 8;
+  std::array<std::int64_t, kIntervals> intervals_{};
+  std::size_t interval_count_ = 0;
+  std::optional<std::int64_t> last_frame_ns_;
 
   SyncOptions options_;
   bool camera_live_ = false;
