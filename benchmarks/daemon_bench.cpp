@@ -51,22 +51,6 @@ config::Config bench_config(std::uint16_t laser_port) {
   return std::move(c).value();
 }
 
-const fs::path& recording(double seconds) {
-  static std::map<double, fs::path> made;
-  auto& dir = made[seconds];
-  if (dir.empty()) {
-    dir = fs::temp_directory_path() / ("ugvwatch-bench-" + std::to_string(::getpid()) + "-" +
-                                       std::to_string(static_cast<int>(seconds)));
-    fs::remove_all(dir);
-    sim::SynthesisOptions o;
-    o.scene = sim::ScenarioKind::gym_moving;
-    o.seconds = seconds;
-    auto written = sim::synthesize_recording(dir, o);
-    if (!written) throw std::runtime_error(written.error().message);
-  }
-  return dir;
-}
-
 // The same scene seen by a simulated camera: real pedestrians composited where its people stand.
 // The sprites are cut out of OpenCV's sample video once (seconds), before any timing starts.
 std::shared_ptr<const vision::synthesis::SpriteLibrary> sprites() {
@@ -74,38 +58,96 @@ std::shared_ptr<const vision::synthesis::SpriteLibrary> sprites() {
   return library;
 }
 
-std::unique_ptr<camera::Camera> scene_camera(const config::Config& config, std::int64_t boot_ns, double fps,
-                                             camera::CameraCallbacks callbacks) {
-  auto renderer = std::make_shared<sim::SceneFrameRenderer>(config.calibration, config.camera.width,
-                                                            config.camera.height, sprites());
-  auto scene = std::make_shared<sim::SceneSimulator>(sim::ScenarioKind::gym_moving, 3);
+// A recording of the gym_moving scene, written once per process; with `camera_fps` > 0 it also
+// holds the frames of a camera watching the same scene.
+const fs::path& recording(double seconds, double camera_fps = 0) {
+  static std::map<std::pair<double, double>, fs::path> made;
+  auto& dir = made[{seconds, camera_fps}];
+  if (dir.empty()) {
+    dir = fs::temp_directory_path() / ("ugvwatch-bench-" + std::to_string(::getpid()) + "-" +
+                                       std::to_string(static_cast<int>(seconds)) + "-" +
+                                       std::to_string(static_cast<int>(camera_fps)));
+    fs::remove_all(dir);
+    sim::SynthesisOptions o;
+    o.scene = sim::ScenarioKind::gym_moving;
+    o.seconds = seconds;
+    if (camera_fps > 0) {
+      const auto config = bench_config(1);
+      auto renderer = std::make_shared<sim::SceneFrameRenderer>(config.calibration, config.camera.width,
+                                                                config.camera.height, sprites());
+      auto scene = std::make_shared<sim::SceneSimulator>(o.scene, o.seed);
+      o.camera_fps = camera_fps;
+      o.render_frame = [renderer, scene](std::int64_t scene_ns, Frame& frame) {
+        renderer->render(scene->scan_at(scene_ns), frame.seq, frame);
+      };
+    }
+    auto written = sim::synthesize_recording(dir, o);
+    if (!written) throw std::runtime_error(written.error().message);
+  }
+  return dir;
+}
+
+// The frames of the run are rendered before it starts, as a camera's DMA would deliver them: the
+// compositing of semi-synthetic frames is the simulator's cost, not the daemon's, and must not
+// compete with the pipeline for the two cores.
+constexpr double kLatencyRunSeconds = 12.0;
+
+std::shared_ptr<const std::vector<Frame>> prerender_frames(const config::Config& config, double fps) {
+  const sim::SceneFrameRenderer renderer(config.calibration, config.camera.width, config.camera.height, sprites());
+  sim::SceneSimulator scene(sim::ScenarioKind::gym_moving, 3);
+  const auto period_ns = static_cast<std::int64_t>(1e9 / fps);
+  auto frames = std::make_shared<std::vector<Frame>>();
+  for (std::int64_t t = 0; t < static_cast<std::int64_t>((kLatencyRunSeconds + 3) * 1e9); t += period_ns) {
+    frames->emplace_back();
+    renderer.render(scene.scan_at(t), frames->size(), frames->back());
+  }
+  return frames;
+}
+
+// Frame k shows the scene at k frame periods after `scene_epoch_ns` (CLOCK_REALTIME).
+std::unique_ptr<camera::Camera> replaying_camera(std::shared_ptr<const std::vector<Frame>> frames, double fps,
+                                                 std::int64_t scene_epoch_ns, camera::CameraCallbacks callbacks) {
+  const auto period_ns = static_cast<std::int64_t>(1e9 / fps);
   return std::make_unique<camera::SimulatedCamera>(
       fps,
-      [renderer, scene, boot_ns](std::int64_t exposure_ns, Frame& frame) {
-        renderer->render(scene->scan_at(std::max<std::int64_t>(0, exposure_ns - boot_ns)), frame.seq, frame);
+      [frames = std::move(frames), period_ns, scene_epoch_ns](std::int64_t exposure_ns, Frame& frame) {
+        const auto k = static_cast<std::size_t>(std::max<std::int64_t>(0, exposure_ns - scene_epoch_ns) / period_ns);
+        const Frame& source = (*frames)[std::min(k, frames->size() - 1)];
+        frame.width = source.width;
+        frame.height = source.height;
+        frame.stride = source.stride;
+        frame.pixels.assign(source.pixels.begin(), source.pixels.end());
       },
       std::move(callbacks));
 }
 
 void live_latency(benchmark::State& state, bool with_camera) {
-  if (with_camera) sprites();
+  constexpr double kFps = 30.0;
   for (auto _ : state) {
-    const auto boot_ns = realtime_ns();
-    sim::SimulatedSensor sensor({}, std::make_unique<sim::SceneScanSource>(sim::ScenarioKind::gym_moving, 3));
-    sensor.start();
-    daemon::DaemonOptions options;
-    options.handle_signals = false;
-    auto config = bench_config(sensor.port());
+    state.PauseTiming();
+    auto config = bench_config(1);  // the sensor's port is set once it listens
+    std::shared_ptr<const std::vector<Frame>> frames;
     if (with_camera) {
       config.camera.backend = config::CameraBackend::aravis;  // replaced by the simulated camera below
-      config.camera.fps = 30.0;
-      options.camera_factory = [&config, boot_ns](camera::CameraCallbacks callbacks) {
-        return scene_camera(config, boot_ns, 30.0, std::move(callbacks));
+      config.camera.fps = kFps;
+      frames = prerender_frames(config, kFps);
+    }
+    state.ResumeTiming();
+    // The sensor's scene starts at time 0 when it starts, as the frames do.
+    sim::SimulatedSensor sensor({}, std::make_unique<sim::SceneScanSource>(sim::ScenarioKind::gym_moving, 3));
+    const auto scene_epoch_ns = realtime_ns();
+    sensor.start();
+    config.laser.address.endpoint.port = sensor.port();
+    daemon::DaemonOptions options;
+    options.handle_signals = false;
+    if (with_camera) {
+      options.camera_factory = [frames, scene_epoch_ns](camera::CameraCallbacks callbacks) {
+        return replaying_camera(frames, kFps, scene_epoch_ns, std::move(callbacks));
       };
     }
     daemon::Daemon d(options, config);
     std::thread runner([&] { d.run(); });
-    std::this_thread::sleep_for(std::chrono::seconds(12));  // the latency window is the last 10 s
+    std::this_thread::sleep_for(std::chrono::duration<double>(kLatencyRunSeconds));  // p50/p99: the last 10 s
     const auto stats = d.pipeline_stats();
     d.request_stop();
     runner.join();
@@ -133,22 +175,37 @@ std::size_t open_fds() {
   return n;
 }
 
-void BM_ReplayThroughput(benchmark::State& state) {
-  const auto& dir = recording(60);
+void replay_throughput(benchmark::State& state, const fs::path& dir, bool camera) {
   for (auto _ : state) {
     daemon::DaemonOptions options;
     options.handle_signals = false;
     options.replay_directory = dir.string();
     options.replay_speed = 0;
-    daemon::Daemon d(options, bench_config(1));
+    auto config = bench_config(1);
+    if (camera) {
+      config.camera.backend = config::CameraBackend::aravis;  // the recorded frames take its place
+      config.camera.fps = 30.0;
+    }
+    daemon::Daemon d(options, config);
     const auto t0 = std::chrono::steady_clock::now();
     d.run();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto stats = d.pipeline_stats();
     state.SetIterationTime(wall);
     state.counters["scans_per_s"] = static_cast<double>(d.cycles()) / wall;
     state.counters["scans"] = static_cast<double>(d.cycles());
+    state.counters["with_frame"] = static_cast<double>(stats.paired);
   }
+}
+
+void BM_ReplayThroughput(benchmark::State& state) {
+  replay_throughput(state, recording(60), false);
   state.SetLabel("60 s gym_moving recording, laser + fusion + datagrams, --replay-speed 0");
+}
+
+void BM_ReplayThroughputCamera(benchmark::State& state) {
+  replay_throughput(state, recording(20, 30.0), true);
+  state.SetLabel("20 s gym_moving recording with 30 fps camera frames: laser, vision, fusion, --replay-speed 0");
 }
 
 // A 60 s recording replayed pass after pass at full speed for UGVWATCH_SOAK_SECONDS (default
@@ -201,4 +258,5 @@ void BM_ReplaySoak(benchmark::State& state) {
 BENCHMARK(BM_LiveLatency)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK(BM_LiveLatencyCamera)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK(BM_ReplayThroughput)->Iterations(3)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReplayThroughputCamera)->Iterations(3)->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReplaySoak)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);

@@ -1,16 +1,22 @@
-// ugvwatch sim: a simulated UTM-30LX-EW on TCP (SCIP 2.0), serving a scene or a recording.
+// ugvwatch sim: a simulated UTM-30LX-EW on TCP (SCIP 2.0), serving a scene or a recording, and
+// optionally a GigE Vision camera that shows the same scene.
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <thread>
 
+#include "config_options.hpp"
 #include "interrupt.hpp"
 #include "subcommands.hpp"
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/common/logging.hpp"
 #include "ugvwatch/sim/recording_scan_source.hpp"
+#include "ugvwatch/sim/fake_gige_camera.hpp"
 #include "ugvwatch/sim/recording_synthesizer.hpp"
+#include "ugvwatch/sim/scene_camera.hpp"
 #include "ugvwatch/sim/scene_scan_source.hpp"
 #include "ugvwatch/sim/simulated_sensor.hpp"
 
@@ -27,15 +33,46 @@ struct Options {
   std::string write_recording;
   std::string recording;
   bool loop = false;
+  bool camera = false;
+  std::string camera_interface = "127.0.0.1";
+  double camera_fps = 0;
+  ConfigOptions config;  // the camera's calibration and image size
   sim::SensorClockModel clock;
   sim::SensorFaults faults;
 };
+
+// Sprites are cut out of OpenCV's sample video once per machine and user.
+std::filesystem::path sprite_cache() {
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg != nullptr && *xdg != '\0')
+    return std::filesystem::path(xdg) / "ugvwatch" / "sprites";
+  if (const char* home = std::getenv("HOME"); home != nullptr && *home != '\0')
+    return std::filesystem::path(home) / ".cache" / "ugvwatch" / "sprites";
+  return std::filesystem::temp_directory_path() / "ugvwatch-sprites";
+}
+
+std::shared_ptr<const sim::SceneFrameRenderer> make_renderer(const Options& o) {
+  const auto config = o.config.load("ugvwatch sim");
+  if (!config) return nullptr;
+  try {
+    return std::make_shared<const sim::SceneFrameRenderer>(config->calibration, config->camera.width,
+                                                           config->camera.height,
+                                                           sim::load_sample_sprites(sprite_cache()));
+  } catch (const std::exception& e) {
+    std::cerr << "ugvwatch sim: camera: " << e.what() << "\n";
+    return nullptr;
+  }
+}
 
 int run(const Options& o) {
   const auto kind = sim::scenario_from_string(o.scene);
   if (!kind) {
     std::cerr << "ugvwatch sim: --scene: unknown scene '" << o.scene
               << "' (walls_and_cylinders, gym_static, gym_moving, outdoor_moving)\n";
+    return 2;
+  }
+  if (o.camera && (!o.recording.empty() || !o.write_recording.empty())) {
+    std::cerr << "ugvwatch sim: --camera shows a simulated scene: it cannot go with --recording or "
+                 "--write-recording (use --camera-fps to record frames)\n";
     return 2;
   }
   if (!o.write_recording.empty()) {
@@ -45,13 +82,25 @@ int run(const Options& o) {
     synthesis.seed = o.seed;
     synthesis.seconds = o.seconds > 0 ? o.seconds : 60.0;
     synthesis.start_ns = realtime_ns();
+    std::shared_ptr<const sim::SceneFrameRenderer> renderer;
+    std::shared_ptr<sim::SceneSimulator> camera_scene;
+    if (o.camera_fps > 0) {
+      renderer = make_renderer(o);
+      if (!renderer) return 1;
+      camera_scene = std::make_shared<sim::SceneSimulator>(*kind, o.seed);
+      synthesis.camera_fps = o.camera_fps;
+      synthesis.render_frame = [renderer, camera_scene](std::int64_t scene_ns, Frame& frame) {
+        renderer->render(camera_scene->scan_at(scene_ns), frame.seq, frame);
+      };
+    }
     const auto written = sim::synthesize_recording(o.write_recording, synthesis);
     if (!written) {
       std::cerr << "ugvwatch sim: --write-recording: " << written.error().message << "\n";
       return 1;
     }
-    std::cout << "sim: wrote " << written.value() << " scans of scene " << o.scene << " to " << o.write_recording
-              << std::endl;
+    std::cout << "sim: wrote " << written.value().scans << " scans";
+    if (written.value().frames > 0) std::cout << " and " << written.value().frames << " camera frames";
+    std::cout << " of scene " << o.scene << " to " << o.write_recording << std::endl;
     return 0;
   }
   sim::SimulatedSensorOptions options;
@@ -72,11 +121,29 @@ int run(const Options& o) {
     source = std::move(opened).value();
   }
   sim::SimulatedSensor sensor(options, std::move(source));
+  std::shared_ptr<const sim::SceneFrameRenderer> renderer;
+  if (o.camera) {
+    renderer = make_renderer(o);  // before the sensor starts: building the sprites takes seconds
+    if (!renderer) return 1;
+  }
+  const auto epoch_ns = realtime_ns();
   try {
     sensor.start();
   } catch (const std::exception& e) {
     std::cerr << "ugvwatch sim: cannot listen on " << o.bind << ":" << o.port << ": " << e.what() << "\n";
     return 1;
+  }
+  std::unique_ptr<sim::FakeGigECamera> camera;
+  if (o.camera) {
+    try {
+      camera = std::make_unique<sim::FakeGigECamera>(
+          o.camera_interface, std::make_unique<sim::SceneSimulator>(*kind, o.seed), renderer, epoch_ns);
+    } catch (const std::exception& e) {
+      std::cerr << "ugvwatch sim: --camera: " << e.what() << "\n";
+      return 1;
+    }
+    std::cout << "sim: GigE Vision camera " << camera->serial_number() << " on " << o.camera_interface
+              << " showing the same scene" << std::endl;
   }
   install_interrupt_handlers();
   // Scripts read the port (which may have been chosen by the system) from this line.
@@ -90,6 +157,10 @@ int run(const Options& o) {
     if (o.seconds > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(o.seconds)) break;
   }
   sensor.stop();
+  if (camera) {
+    std::cout << "sim: camera rendered " << camera->frames_rendered() << " frames" << std::endl;
+    camera.reset();
+  }
   const auto c = sensor.counters();
   std::cout << "sim: " << c.scans_sent << " scans sent, " << c.connections << " connections, " << c.corrupted_scans
             << " corrupted on purpose, " << c.reboots << " reboots" << std::endl;
@@ -126,6 +197,14 @@ Runner add_sim(CLI::App& app) {
   sub->add_option("--stall-ms", o->faults.stall_ms, "length of a stall")->check(CLI::NonNegativeNumber);
   sub->add_option("--reboot-after", o->faults.reboot_after, "reboot the sensor after N scans on a connection");
   sub->add_flag("--no-time-sync", o->faults.refuse_time_sync, "refuse the TM time-sync commands");
+  sub->add_flag("--camera", o->camera,
+                "also serve a GigE Vision camera (Aravis' fake camera) that shows the scene; needs --scene");
+  sub->add_option("--camera-interface", o->camera_interface, "address or interface of the camera")
+      ->capture_default_str();
+  sub->add_option("--camera-fps", o->camera_fps,
+                  "with --write-recording: also record camera frames of the scene at this rate")
+      ->check(CLI::Range(0.0, 200.0));
+  o->config.add_to(*sub);
   return [o] { return run(*o); };
 }
 

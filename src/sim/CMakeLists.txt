@@ -15,7 +15,11 @@ ugvwatch_add_module(ugvwatch_sim_scene
 
 # A camera's view of a simulated scene (semi-synthetic frames), and that camera served over GigE
 # Vision by Aravis' fake camera for `ugvwatch sim --camera`.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET aravis-0.8)
 ugvwatch_add_module(ugvwatch_sim_camera
   SOURCES
     camera/scene_frame_renderer.cpp
-  PUBLIC_LIBS ugvwatch_sim_scene ugvwatch_vision_synthesis ugvwatch_config)
+    camera/fake_gige_camera.cpp
+  PUBLIC_LIBS ugvwatch_sim_scene ugvwatch_vision_synthesis ugvwatch_config
+  PRIVATE_LIBS ugvwatch_common PkgConfig::ARAVIS)

@@ -4,3 +4,9 @@ target_compile_definitions(test_daemon PRIVATE UGVWATCH_DAEMON_PATH="$<TARGET_FI
 add_dependencies(test_daemon ugvwatchd)
 # The pedestrian sprites are cut out of OpenCV's sample video once and kept in the build tree.
 target_compile_definitions(test_daemon PRIVATE UGVWATCH_TEST_CACHE="${CMAKE_CURRENT_BINARY_DIR}/cache")
+# A GigE camera served on the loopback answers on its GVCP port, which only one camera can hold.
+ugvwatch_test(test_daemon_gige SOURCES test_daemon_gige.cpp
+  LIBS ugvwatch_daemon ugvwatch_sim_sources ugvwatch_output ugvwatch_sim_camera TIMEOUT 180
+  RESOURCE_LOCK gige_loopback)
+# A cache of its own: the two binaries may run at the same time and each writes its cache once.
+target_compile_definitions(test_daemon_gige PRIVATE UGVWATCH_TEST_CACHE="${CMAKE_CURRENT_BINARY_DIR}/cache-gige")

@@ -6,7 +6,10 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
+
+#include "ugvwatch/frame.hpp"
 
 #include "ugvwatch/replay/result.hpp"
 #include "ugvwatch/sim/scenarios.hpp"
@@ -19,9 +22,18 @@ struct SynthesisOptions {
   double seconds = 60.0;
   std::int64_t start_ns = 1'765'700'000'000'000'000;  // CLOCK_REALTIME of the session start
   std::string node = "ugv1";
+  // Camera frames of the same scene, camera_fps per second, each drawn by render_frame for the
+  // scene time (ns from the session start) of the middle of its exposure; it fills the frame's size,
+  // stride and pixels. Without a render function the recording is laser-only.
+  double camera_fps = 30.0;
+  std::function<void(std::int64_t scene_ns, Frame& frame)> render_frame;
 };
 
-// Returns the number of scans written.
-replay::Result<std::uint64_t> synthesize_recording(const std::filesystem::path& dir, const SynthesisOptions& options);
+struct SynthesisCounts {
+  std::uint64_t scans = 0;
+  std::uint64_t frames = 0;
+};
+
+replay::Result<SynthesisCounts> synthesize_recording(const std::filesystem::path& dir, const SynthesisOptions& options);
 
 }  // namespace ugvwatch::sim

@@ -20,14 +20,21 @@ std::span<const std::byte> bytes_of(std::string_view text) {
 
 }  // namespace
 
-replay::Result<std::uint64_t> synthesize_recording(const std::filesystem::path& dir, const SynthesisOptions& options) {
+replay::Result<SynthesisCounts> synthesize_recording(const std::filesystem::path& dir, const SynthesisOptions& options) {
   replay::Manifest manifest;
   manifest.node = options.node;
   manifest.created_ns = options.start_ns;
   manifest.sources["laser"] = std::string("simulated UTM-30LX-EW, scene ") + std::string(to_string(options.scene)) +
                               ", seed " + std::to_string(options.seed);
   replay::RecordingOptions recording_options;
-  recording_options.camera = false;
+  recording_options.camera = static_cast<bool>(options.render_frame);
+  if (recording_options.camera) {
+    if (!(options.camera_fps > 0.0 && std::isfinite(options.camera_fps))) {
+      return replay::Error{"camera_fps must be positive and finite, got " + std::to_string(options.camera_fps)};
+    }
+    manifest.sources["camera"] = std::string("simulated camera of the same scene, ") +
+                                 std::to_string(options.camera_fps) + " fps";
+  }
   recording_options.sync_interval = std::chrono::seconds(10);
   auto writer = replay::RecordingWriter::create(dir, manifest, recording_options);
   if (!writer) return writer.error();
@@ -90,8 +97,35 @@ replay::Result<std::uint64_t> synthesize_recording(const std::filesystem::path& 
   exchange("QT;u1\n", status_reply("QT;u1", "00"));
   event(replay::LaserEventType::disconnected, "driver stopped");
   if (!status.ok()) return status.error();
+
+  SynthesisCounts counts{scans, 0};
+  if (options.render_frame) {
+    // Frames over the same span as the scans, each complete (and stamped received) a fixed
+    // exposure-plus-transfer delay after the middle of its exposure, as a GigE camera delivers them.
+    constexpr std::int64_t kExposureToReceivedNs = 8'000'000;
+    const auto frame_period = static_cast<std::int64_t>(std::llround(1e9 / options.camera_fps));
+    const auto end = first_start + static_cast<std::int64_t>(scans) * period;
+    Frame frame;
+    for (std::int64_t exposure = first_start; exposure < end && status.ok(); exposure += frame_period) {
+      frame.seq = counts.frames;
+      frame.host_ns = exposure;
+      frame.received_ns = exposure + kExposureToReceivedNs;
+      options.render_frame(exposure - options.start_ns, frame);
+      replay::FrameHeader header;
+      header.sequence = frame.seq;
+      header.exposure_ns = frame.host_ns;
+      header.received_ns = frame.received_ns;
+      header.width = static_cast<std::uint32_t>(frame.width);
+      header.height = static_cast<std::uint32_t>(frame.height);
+      header.format = replay::PixelFormat::mono8;
+      header.stride = static_cast<std::uint32_t>(frame.stride);
+      status = writer->append_frame(header, std::as_bytes(std::span<const std::uint8_t>(frame.pixels)));
+      ++counts.frames;
+    }
+    if (!status.ok()) return status.error();
+  }
   if (const auto closed = writer->close(); !closed.ok()) return closed.error();
-  return scans;
+  return counts;
 }
 
 }  // namespace ugvwatch::sim

@@ -1,0 +1,2 @@
+ugvwatch_test(test_sim_camera SOURCES test_camera_recording_synthesis.cpp
+  LIBS ugvwatch_sim_sources ugvwatch_sim_camera ugvwatch_replay_camera ugvwatch_replay_laser TIMEOUT 120)
