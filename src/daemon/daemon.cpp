@@ -111,6 +111,13 @@ struct Daemon::Components {
     hb.uptime_s = replay_time ? std::nullopt
                               : std::optional<double>(static_cast<double>(monotonic_ns() - started_mono_ns) / 1e9);
     hb.send_errors = replay_time ? std::nullopt : std::optional<std::uint64_t>(publisher->sender().total_errors());
+    hb.record_errors = std::nullopt;
+    if (recording && !replay_time) {
+      std::uint64_t lost = recording->laser_counters().records_dropped + recording->camera_counters().records_dropped;
+      if (recorder) lost += recorder->counters().queue_overflows;
+      if (camera_recorder) lost += camera_recorder->counters().queue_overflows;
+      hb.record_errors = lost;
+    }
   }
 
   void stop() {

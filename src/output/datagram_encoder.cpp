@@ -173,6 +173,8 @@ Result<std::string_view> DatagramEncoder::encode(const HeartbeatMessage& message
   }
   if (message.send_errors)
     fmt::format_to(std::back_inserter(text_), R"(,"send_errors":{})", *message.send_errors);
+  if (message.record_errors)
+    fmt::format_to(std::back_inserter(text_), R"(,"record_errors":{})", *message.record_errors);
   text_.push_back('}');
   if (text_.size() > max_datagram_bytes)
     return Error{fmt::format("heartbeat: {} bytes, more than {} (a number is too large to write)",

@@ -190,6 +190,7 @@ HeartbeatMessage parse_heartbeat(const Fields& f) {
   m.shedding = f.optional_boolean("shedding");
   if (f.find("uptime_s") != nullptr) m.uptime_s = f.non_negative("uptime_s");
   m.send_errors = f.optional_count("send_errors");
+  m.record_errors = f.optional_count("record_errors");
   return m;
 }
 

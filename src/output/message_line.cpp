@@ -41,6 +41,8 @@ std::string heartbeat_line(const HeartbeatMessage& m) {
   if (m.uptime_s) fmt::format_to(std::back_inserter(line), " up {:.0f} s", *m.uptime_s);
   if (m.send_errors.value_or(0) > 0)
     fmt::format_to(std::back_inserter(line), " send errors {}", *m.send_errors);
+  if (m.record_errors.value_or(0) > 0)
+    fmt::format_to(std::back_inserter(line), " RECORDING LOST {}", *m.record_errors);
   return line;
 }
 

@@ -65,6 +65,9 @@ struct HeartbeatMessage {
   std::optional<bool> shedding;              // the pipeline is discarding work to keep up
   std::optional<double> uptime_s;            // since the daemon started: a small value after a restart
   std::optional<std::uint64_t> send_errors;  // datagrams that could not be sent, all destinations
+  // Recording on: records (laser events, frames) lost since start because they could not be
+  // written (disk full, I/O error) or the writer fell behind. Absent when not recording.
+  std::optional<std::uint64_t> record_errors;
 
   friend bool operator==(const HeartbeatMessage&, const HeartbeatMessage&) = default;
 };
