@@ -1,5 +1,7 @@
 #include "ugvwatch/sim/simulated_sensor.hpp"
 
+#include <fcntl.h>
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -68,6 +70,8 @@ class SimulatedSensor::Impl {
     const auto address = asio::ip::make_address(options_.bind_address);
     const tcp::endpoint endpoint(address, options_.port);
     acceptor_.open(endpoint.protocol());
+    // Not inherited by processes the owner starts (a daemon under test must not hold the port).
+    ::fcntl(acceptor_.native_handle(), F_SETFD, FD_CLOEXEC);
     acceptor_.set_option(tcp::acceptor::reuse_address(true));
     acceptor_.bind(endpoint);
     acceptor_.listen();
@@ -145,6 +149,7 @@ class SimulatedSensor::Impl {
       } else {
         close_client();  // the sensor serves one client; a new one replaces it
         socket_.emplace(std::move(socket));
+        ::fcntl(socket_->native_handle(), F_SETFD, FD_CLOEXEC);
         socket_->set_option(tcp::no_delay(true));
         ++client_generation_;
         scans_on_connection_ = 0;
