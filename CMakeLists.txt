@@ -62,6 +62,11 @@ if(UGVWATCH_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+# Fuzz targets of the parsers of untrusted input, after the tests: their corpus is a test too.
+if(EXISTS ${PROJECT_SOURCE_DIR}/fuzz/CMakeLists.txt AND TARGET ugvwatch_replay_camera AND TARGET ugvwatch_output)
+  add_subdirectory(fuzz)
+endif()
+
 # Installed files besides the binaries: the unit (pointing at the installed daemon), the
 # documented default configuration, and the default models.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/systemd/ugvwatchd.service)
