@@ -47,8 +47,10 @@ std::optional<ScanRequest> parse_scan_echo(std::string_view echo_body) {
 std::string decode_scan(const ScipResponse& reply, const ScanRequest& request, DecodedScan& out) {
   if (reply.lines.empty()) return "scan reply has no timestamp line";
   const auto stamp = verify_data_line(reply.lines[0]);
-  if (!stamp || stamp->size() != 4) return "bad timestamp line '" + reply.lines[0] + "'";
-  out.timestamp_ms = *decode_value(*stamp);
+  // The checksum does not cover the alphabet: a valid sum over characters outside it is possible.
+  const auto timestamp = stamp && stamp->size() == 4 ? decode_value(*stamp) : std::nullopt;
+  if (!timestamp) return "bad timestamp line '" + reply.lines[0] + "'";
+  out.timestamp_ms = *timestamp;
 
   const int width = request.encoding_width();
   const int per_step = request.with_intensity() ? 2 * width : width;

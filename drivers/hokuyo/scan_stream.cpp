@@ -138,11 +138,12 @@ void ScanStream::handle_time_reply(const ScipResponse& reply, std::int64_t sent_
       return;
     }
     const auto stamp = verify_data_line(reply.lines[0]);
-    if (!stamp || stamp->size() != 4) {
+    const auto device_ms = stamp && stamp->size() == 4 ? decode_value(*stamp) : std::nullopt;
+    if (!device_ms) {
       problem("TM1 reply has a bad time line '" + reply.lines[0] + "'");
       return;
     }
-    clock_.add_sync_sample(sent_ns, reply.received_ns, *decode_value(*stamp));
+    clock_.add_sync_sample(sent_ns, reply.received_ns, *device_ms);
   } else if (body == "TM2") {
     time_adjust_mode_ = false;
     clock_.finish_sync();
