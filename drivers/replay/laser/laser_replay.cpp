@@ -1,5 +1,7 @@
 #include "ugvwatch/replay/laser_replay.hpp"
 
+#include <deque>
+
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/common/logging.hpp"
 
@@ -8,16 +10,15 @@ namespace ugvwatch::replay {
 struct LaserReplay::State {
   explicit State(RecordingReader r)
       : reader(std::move(r)),
-        stream([this](const Scan& s) {
-                 latest = s;
-                 have_scan = true;
-               },
+        stream([this](const Scan& s) { pending.push_back(s); },
                [](std::string_view message) { spdlog::debug("replay laser: {}", message); }) {}
 
   RecordingReader reader;
   hokuyo::ScanStream stream;
+  // One received record may complete several scans (the live socket read them in one go): each is
+  // returned in turn.
+  std::deque<Scan> pending;
   Scan latest;
-  bool have_scan = false;
   std::int64_t offset_ns = 0;
 };
 
@@ -37,8 +38,7 @@ LaserReplay::~LaserReplay() = default;
 
 const Scan* LaserReplay::next_scan() {
   auto& s = *state_;
-  s.have_scan = false;
-  while (!s.have_scan) {
+  while (s.pending.empty()) {
     const auto event = s.reader.next_laser();
     if (!event) return nullptr;
     const std::span<const char> bytes(reinterpret_cast<const char*>(event->bytes.data()), event->bytes.size());
@@ -51,6 +51,8 @@ const Scan* LaserReplay::next_scan() {
       case LaserEventType::disconnected: s.stream.on_disconnected(t, text); break;
     }
   }
+  s.latest = std::move(s.pending.front());
+  s.pending.pop_front();
   return &s.latest;
 }
 
