@@ -14,6 +14,37 @@ AlarmSink::AlarmSink(const config::Config& config, output::AlarmPublisher& publi
       publisher_mutex_(publisher_mutex) {
   message_.fusion = fusion_name_;
   message_.humans.reserve(64);
+  if (config.tracking.enabled) {
+    tracker_.emplace(tracking::tracker_params(config.tracking));
+    tracked_humans_.reserve(64);
+  }
+}
+
+void AlarmSink::track(std::int64_t stamp_ns) {
+  tracked_humans_.clear();
+  for (const auto& h : message_.humans) tracked_humans_.push_back({h.x, h.y, h.p});
+  const tracking::TrackerOutput* out = nullptr;
+  try {
+    out = &tracker_->update(stamp_ns, tracked_humans_);
+  } catch (const std::invalid_argument& e) {
+    // A scan stamped at or before the last one (a clock step, a replay that starts over): the
+    // tracks cannot be carried back in time, so they start afresh from this scan.
+    spdlog::warn("tracking: {}; starting the tracks afresh", e.what());
+    tracker_->reset();
+    try {
+      out = &tracker_->update(stamp_ns, tracked_humans_);
+    } catch (const std::invalid_argument& again) {
+      spdlog::error("tracking: {}; this cycle is reported untracked", again.what());
+      return;
+    }
+  }
+  for (std::size_t i = 0; i < message_.humans.size(); ++i) {
+    const auto& t = out->detections[i];
+    if (!t.tracked()) continue;
+    message_.humans[i].id = t.track_id;
+    message_.humans[i].vx = t.vx_mps;
+    message_.humans[i].vy = t.vy_mps;
+  }
 }
 
 void AlarmSink::set_replay_heartbeat(std::int64_t interval_ns, ReplayHeartbeat fill) {
@@ -47,6 +78,7 @@ void AlarmSink::on_cycle(const pipeline::CycleResult& result) {
     h.in_camera = c.p_camera.has_value();
     message_.humans.push_back(h);
   }
+  if (tracker_) track(result.stamp_ns);
   if (message_.humans.empty() && !send_empty_) return;
   message_.stamp_ns = result.stamp_ns;
   message_.alarm = result.alarm;

@@ -1,13 +1,19 @@
 // Turns each processed cycle into a detection datagram (CONTRACTS §4) and, on replay, also
 // emits the heartbeat on recorded time, so that a replay's datagram sequence is reproducible.
+// With tracking on, the humans of each cycle go through the tracker first: a human on a confirmed
+// track carries the track's id and velocity; one not (yet) on a confirmed track keeps its cluster
+// index and has no velocity, so that no human is ever held back from an alarm.
 #pragma once
 
 #include <functional>
 #include <mutex>
+#include <optional>
+#include <vector>
 
 #include "ugvwatch/config/config.hpp"
 #include "ugvwatch/output/alarm_publisher.hpp"
 #include "ugvwatch/pipeline/cycle.hpp"
+#include "ugvwatch/tracking/tracker.hpp"
 
 namespace ugvwatch::daemon {
 
@@ -26,6 +32,8 @@ class AlarmSink final : public pipeline::CycleSink {
   [[nodiscard]] std::uint64_t datagrams() const { return datagrams_; }
 
  private:
+  void track(std::int64_t stamp_ns);
+
   bool send_empty_;
   std::string fusion_name_;
   output::AlarmPublisher& publisher_;
@@ -36,6 +44,8 @@ class AlarmSink final : public pipeline::CycleSink {
   std::int64_t next_heartbeat_ns_ = 0;
   output::HeartbeatMessage heartbeat_;
   std::uint64_t datagrams_ = 0;
+  std::optional<tracking::Tracker> tracker_;
+  std::vector<tracking::Detection> tracked_humans_;
 };
 
 }  // namespace ugvwatch::daemon

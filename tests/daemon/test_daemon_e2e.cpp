@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <map>
 
 #include "daemon_rig.hpp"
 #include "ugvwatch/common/clock.hpp"
@@ -128,4 +129,67 @@ TEST_CASE("daemon: heartbeat tells the truth when the laser is unreachable", "[d
     CHECK(hb->cycles_hz == 0.0);
   }
   CHECK(heartbeats >= 2);
+}
+
+TEST_CASE("daemon: with tracking on, a person keeps one id over the scans and carries a velocity", "[daemon][e2e][tracking]") {
+  testing::UdpCollector alarms;
+  const auto boot_ns = realtime_ns();
+  sim::SimulatedSensor sensor({}, std::make_unique<sim::SceneScanSource>(kScene, kSeed));
+  sensor.start();
+  testing::DaemonThread daemon({}, testing::daemon_config(sensor.port(), alarms.port(), {"tracking.enabled=true"}));
+  daemon.start();
+  const auto messages = alarms.collect(4s);
+  CHECK(daemon.stop() == 0);
+
+  sim::SceneSimulator truth(kScene, kSeed);
+  // For each simulated person: the track ids reported at their position, and how often.
+  std::map<int, std::map<std::uint64_t, std::size_t>> ids_of_person;
+  std::size_t tracked = 0, untracked = 0, speed_checked = 0;
+  for (const auto& m : messages) {
+    const auto* d = std::get_if<output::DetectionMessage>(&m);
+    if (d == nullptr) continue;
+    const auto index = std::llround(static_cast<double>(d->stamp_ns - boot_ns) / kScanPeriodNs);
+    const auto scene = truth.scan_at(index * kScanPeriodNs);
+    for (const auto& h : d->humans) {
+      // Velocities come exactly with track ids (a human not yet confirmed has neither).
+      CHECK(h.vx.has_value() == h.vy.has_value());
+      if (!h.vx) {
+        ++untracked;
+        continue;
+      }
+      ++tracked;
+      CHECK(h.id >= 1);
+      for (const auto& p : scene.people) {
+        if (std::hypot(p.position_laser.x - h.x, p.position_laser.y - h.y) > 0.4) continue;
+        ++ids_of_person[p.id][h.id];
+        // The robot stands still here, so velocities relative to it are over ground: once a track
+        // has settled, the velocity of a person who has walked straight for the last second (a
+        // constant-velocity model lags at turns) is close to the simulated one.
+        if (!p.walking || ids_of_person[p.id][h.id] <= 40 || index < 40) continue;
+        const auto earlier = truth.scan_at((index - 40) * kScanPeriodNs);
+        const auto same = std::find_if(earlier.people.begin(), earlier.people.end(),
+                                       [&](const auto& q) { return q.id == p.id; });
+        if (same == earlier.people.end() ||
+            std::hypot(same->velocity_laser.x - p.velocity_laser.x, same->velocity_laser.y - p.velocity_laser.y) > 0.1)
+          continue;
+        ++speed_checked;
+        CHECK(std::hypot(*h.vx - p.velocity_laser.x, *h.vy - p.velocity_laser.y) < 0.5);
+      }
+    }
+  }
+  INFO("tracked " << tracked << ", untracked " << untracked);
+  REQUIRE(tracked > 100);
+  CHECK(untracked < tracked / 4);  // only the first scans of each track, and spurious clusters
+  REQUIRE_FALSE(ids_of_person.empty());
+  for (const auto& [person, ids] : ids_of_person) {
+    // One id carries almost every report of a person over the 4 s.
+    std::size_t total = 0, best = 0;
+    for (const auto& [id, n] : ids) {
+      total += n;
+      best = std::max(best, n);
+    }
+    INFO("person " << person << ": " << ids.size() << " ids over " << total << " reports");
+    CHECK(best * 10 >= total * 9);
+  }
+  CHECK(speed_checked > 10);
 }
