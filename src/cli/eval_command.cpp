@@ -1,15 +1,21 @@
 // ugvwatch eval: the paper-style evaluation. Laser: Table 2 per simulated scenario with DET curves,
-// and a model trained on the simulator tested on real recordings. Writes Markdown, CSV and PNG
-// files into one directory.
+// and a model trained on the simulator tested on real recordings. Fusion: Tables 7 and 8 per
+// simulated scenario (laser, camera, maximum, mean, Bayes; fixed and adaptive projection) on
+// rendered camera frames, their DET curves and the calibration of both sensors. Writes Markdown,
+// CSV and PNG files into one directory.
+#include <filesystem>
 #include <iostream>
 
 #include "config_options.hpp"
 #include "subcommands.hpp"
+#include "ugvwatch/evaluation/fusion_report.hpp"
 #include "ugvwatch/evaluation/laser_report.hpp"
 #include "ugvwatch/evaluation/real_scans.hpp"
-#include "ugvwatch/wiring/laser_options.hpp"
 #include "ugvwatch/evaluation/training_scenes.hpp"
 #include "ugvwatch/laser/model_io.hpp"
+#include "ugvwatch/sim/scene_camera.hpp"
+#include "ugvwatch/vision/svm_model.hpp"
+#include "ugvwatch/wiring/laser_options.hpp"
 
 namespace ugvwatch::cli {
 
@@ -32,7 +38,70 @@ struct Options {
   std::uint64_t cv_seed = 1;
   bool skip_table2 = false;
   bool skip_real = false;
+  // Fusion: the paper's pairs of scans and frames at 8 Hz, i.e. Table 3's scans / 5 at stride 5.
+  std::vector<std::string> fusion_scenarios{"gym_static", "gym_moving", "outdoor_moving"};
+  std::vector<std::size_t> fusion_scans{2070, 2160, 800};
+  std::size_t fusion_stride = 5;
+  std::size_t fusion_threads = 0;
+  std::string vision_model;  // empty: the configuration's vision.model
+  std::string sprite_cache = (std::filesystem::temp_directory_path() / "ugvwatch-sprites").string();
+  bool skip_fusion = false;
 };
+
+// Frame backgrounds (index into the synthesizer's defaults): a street for the outdoor scene, a
+// building for the others.
+std::size_t background_of(const std::string& scene) {
+  return scene == "outdoor_moving" ? 1 : 0;
+}
+
+// Fills the fusion plan; on failure prints the error and returns the exit code (2: bad arguments, 1:
+// missing sample data), else 0.
+int fusion_plan(const Options& o, const config::Config& config, const laser::Model& model,
+                ev::FusionEvaluationPlan& plan) {
+  if (o.fusion_scans.size() != 1 && o.fusion_scans.size() != o.fusion_scenarios.size()) {
+    std::cerr << "ugvwatch eval: --fusion-scans: give one count or one per fusion scenario ("
+              << o.fusion_scenarios.size() << ")\n";
+    return 2;
+  }
+  for (std::size_t i = 0; i < o.fusion_scenarios.size(); ++i) {
+    const std::string& name = o.fusion_scenarios[i];
+    if (!ev::is_scene_name(name)) {
+      std::cerr << "ugvwatch eval: --fusion-scenarios: unknown scene '" << name
+                << "' (walls_and_cylinders, gym_static, gym_moving, outdoor_moving, cluttered_room)\n";
+      return 2;
+    }
+    ev::FusionRun run;
+    run.scene = name;
+    run.seed = o.seed;
+    run.scans = o.fusion_scans.size() == 1 ? o.fusion_scans[0] : o.fusion_scans[i];
+    run.stride = o.fusion_stride;
+    run.background = background_of(name);
+    plan.runs.push_back(run);
+  }
+  ev::FusionSetup& setup = plan.setup;
+  setup.laser_model = model;
+  setup.segmentation = wiring::segmentation_params(config.segmentation);
+  setup.calibration = config.calibration;
+  setup.frame_size = {config.camera.width, config.camera.height};
+  setup.threads = o.fusion_threads;
+  plan.threshold = config.fusion.threshold;
+  const std::string& vision_model = o.vision_model.empty() ? config.vision.model : o.vision_model;
+  try {
+    setup.svm = vision::load_svm_model(vision_model);
+    setup.vision = vision::VisionOptions::from_settings(config.vision);
+  } catch (const std::exception& e) {
+    std::cerr << "ugvwatch eval: --vision-model / vision: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    setup.sprites = sim::load_sample_sprites(o.sprite_cache);
+  } catch (const std::exception& e) {
+    std::cerr << "ugvwatch eval: the fusion part needs pedestrian sprites: " << e.what()
+              << " (or pass --skip-fusion)\n";
+    return 1;
+  }
+  return 0;
+}
 
 void progress(std::string_view line) {
   std::cerr << "eval: " << line << std::endl;
@@ -76,10 +145,15 @@ int run(const Options& o) {
                    "skipping the real-data part\n";
     }
   }
+  ev::FusionEvaluationPlan fusion;
+  if (!o.skip_fusion) {
+    if (const int code = fusion_plan(o, *config, *plan.model, fusion); code != 0) return code;
+  }
   try {
     ev::Report report;
     report.heading(1, "Evaluation");
     ev::add_laser_evaluation(report, o.out, plan, progress);
+    ev::add_fusion_evaluation(report, o.out, fusion, progress);
     report.write(o.out);
     std::cout << report.markdown();
     std::cerr << "eval: wrote " << o.out << "/evaluation.md, " << report.tables().size()
@@ -95,7 +169,8 @@ int run(const Options& o) {
 
 Runner add_eval(CLI::App& app) {
   auto o = std::make_shared<Options>();
-  auto* sub = app.add_subcommand("eval", "Paper-style evaluation: Table 2, DET plots, real-data results");
+  auto* sub = app.add_subcommand(
+      "eval", "Paper-style evaluation: Tables 2, 7 and 8, DET plots, calibration, real-data results");
   o->config.add_to(*sub);
   sub->add_option("--out", o->out, "output directory (Markdown, CSV, PNG)")->required();
   sub->add_option("--model", o->model, "laser model tested on real data and for calibration")
@@ -113,7 +188,7 @@ Runner add_eval(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   sub->add_option("--seed", o->seed,
-                  "scene seed of the Table 2 scenarios (train-laser's default model uses others)")
+                  "scene seed of the Table 2 and fusion scenarios (train-laser's default model uses others)")
       ->capture_default_str();
   sub->add_option("--rounds", o->rounds, "boosting rounds T")
       ->check(CLI::Range(1, 10000))
@@ -124,6 +199,29 @@ Runner add_eval(CLI::App& app) {
   sub->add_option("--cv-seed", o->cv_seed, "seed of the folds")->capture_default_str();
   sub->add_flag("--skip-table2", o->skip_table2, "leave out the simulated Table 2");
   sub->add_flag("--skip-real", o->skip_real, "leave out the real-data part");
+  sub->add_option("--fusion-scenarios", o->fusion_scenarios,
+                  "scenarios of the fusion tables, comma-separated")
+      ->delimiter(',')
+      ->capture_default_str();
+  sub->add_option("--fusion-scans", o->fusion_scans,
+                  "scan-frame pairs per fusion scenario: one count, or one per scenario (comma-separated)")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--fusion-stride", o->fusion_stride,
+                  "fusion: use every Nth scan of the 40 Hz stream (5: the paper's 8 Hz)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--fusion-threads", o->fusion_threads, "fusion: worker threads (0: one per core)")
+      ->check(CLI::Range(0, 256))
+      ->capture_default_str();
+  sub->add_option(
+      "--vision-model", o->vision_model,
+      "SVM model of the fusion part: \"default\" or a file; default: the configuration's vision.model");
+  sub->add_option("--sprite-cache", o->sprite_cache,
+                  "directory where the pedestrian sprites of the camera frames are cached")
+      ->capture_default_str();
+  sub->add_flag("--skip-fusion", o->skip_fusion, "leave out the fusion tables and the camera calibration");
   return [o] { return run(*o); };
 }
 

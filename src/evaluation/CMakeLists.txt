@@ -1,5 +1,6 @@
 # Evaluation: labelled data sets (simulated and recorded), metrics, DET curves, plots and tables for
-# the laser classifier; the train-laser and eval subcommands are thin wrappers around it.
+# the laser classifier and for its fusion with the camera; the train-laser and eval subcommands are
+# thin wrappers around it.
 find_package(ZLIB REQUIRED)
 
 ugvwatch_add_module(ugvwatch_evaluation
@@ -17,5 +18,9 @@ ugvwatch_add_module(ugvwatch_evaluation
     report.cpp
     laser_report.cpp
     training_scenes.cpp
-  PUBLIC_LIBS ugvwatch_laser ugvwatch_sim_scene ugvwatch_config
+    fusion_dataset.cpp
+    fusion_evaluation.cpp
+    fusion_report.cpp
+  PUBLIC_LIBS ugvwatch_laser ugvwatch_sim_scene ugvwatch_config ugvwatch_vision ugvwatch_sim_camera
+    ugvwatch_fusion
   PRIVATE_LIBS fmt::fmt ZLIB::ZLIB nlohmann_json::nlohmann_json ${OpenCV_LIBS})
