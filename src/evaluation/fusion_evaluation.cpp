@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <limits>
 #include <stdexcept>
 
 #include "ugvwatch/fusion/fusion.hpp"
@@ -265,6 +266,39 @@ Table whole_scan_table(const std::string& name, const std::string& title,
         "every rule.",
         methods.front().clusters, methods.front().humans);
   }
+  return t;
+}
+
+Table range_table(const std::string& name, const std::string& title, std::span<const FusionSample> samples,
+                  double threshold) {
+  constexpr std::array<double, 6> lower{0.0, 4.0, 6.0, 8.0, 10.0, 12.5};
+  Table t;
+  t.name = name;
+  t.title = title;
+  t.columns = {"method",       "range",           "seen humans",           "camera recall",
+               "laser recall", "seen non-humans", "camera false positives"};
+  for (const config::RoiMethod method : kRoiMethods) {
+    for (std::size_t b = 0; b < lower.size(); ++b) {
+      const double upper = b + 1 < lower.size() ? lower[b + 1] : std::numeric_limits<double>::infinity();
+      std::vector<FusionSample> band;
+      for (const FusionSample& s : samples) {
+        if (s.range_m >= lower[b] && s.range_m < upper) band.push_back(s);
+      }
+      const FusionEvaluation e = evaluate_fusion(band, method, threshold);
+      const ConfusionCounts& camera = e.counts(FusionDetector::camera);
+      const ConfusionCounts& laser = e.counts(FusionDetector::laser);
+      const std::string range = b + 1 < lower.size() ? fmt::format("{:g}-{:g} m", lower[b], upper)
+                                                     : fmt::format(">= {:g} m", lower[b]);
+      const auto share = [&](std::size_t n) {
+        return e.seen_humans > 0 ? percent(double(n) / double(e.seen_humans), 1) : std::string("n/a");
+      };
+      t.rows.push_back({std::string(method_name(method)), range, std::to_string(e.seen_humans),
+                        share(camera.true_positives), share(laser.true_positives),
+                        std::to_string(e.seen - e.seen_humans), std::to_string(camera.false_positives)});
+    }
+  }
+  t.note = fmt::format("Range of the cluster's centroid from the laser; human at probability >= {:.2f}.",
+                       threshold);
   return t;
 }
 

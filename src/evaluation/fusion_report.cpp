@@ -106,6 +106,8 @@ void add_scenario(Report& report, const std::filesystem::path& out_dir, const Fu
   }
   report.table(
       whole_scan_table("fusion_all_" + scene, "Whole scans: every cluster, seen or not", evaluations));
+  report.table(range_table("fusion_range_" + scene, "Each sensor alone by range (seen clusters)",
+                           data.samples, threshold));
   add_det(report, out_dir, scene, evaluations);
 }
 

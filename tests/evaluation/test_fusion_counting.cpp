@@ -208,3 +208,20 @@ TEST_CASE("fusion calibration: the uncalibrated and the refitted mappings", "[ev
   }
   CHECK_THROWS_AS(ev::refitted_camera_probabilities(data, RoiMethod::adaptive), std::invalid_argument);
 }
+
+TEST_CASE("fusion range table: the seen clusters by range band", "[evaluation][fusion]") {
+  auto data = hand_made();
+  // s1, s2 (humans) and s4 (not) at 3 m; s3 (human), s5, s6 (not) at 13 m; the unseen ones at 7 m.
+  for (std::size_t i = 0; i < data.size(); ++i)
+    data[i].range_m = i < 6 ? (i == 0 || i == 1 || i == 3 ? 3.0 : 13.0) : 7.0;
+  const ev::Table t = ev::range_table("r", "r", data);
+  REQUIRE(t.rows.size() == 12);  // two methods x six bands
+  // adaptive, 0-4 m: humans s1 (camera 0.9, laser 0.8), s2 (0.8, 0.3); s4 not human, camera 0.1.
+  CHECK(t.rows[6] == std::vector<std::string>{"adaptive", "0-4 m", "2", "100.0%", "50.0%", "1", "0"});
+  // adaptive, 6-8 m: only unseen clusters.
+  CHECK(t.rows[8] == std::vector<std::string>{"adaptive", "6-8 m", "0", "n/a", "n/a", "0", "0"});
+  // adaptive, >= 12.5 m: s3 (camera 0.2, laser 0.6); s5 (camera 0.6: a false positive), s6 (0.25).
+  CHECK(t.rows[11] == std::vector<std::string>{"adaptive", ">= 12.5 m", "1", "0.0%", "100.0%", "2", "1"});
+  // fixed: s9 alone was seen, at 7 m.
+  CHECK(t.rows[2] == std::vector<std::string>{"fixed-size", "6-8 m", "0", "n/a", "n/a", "1", "1"});
+}

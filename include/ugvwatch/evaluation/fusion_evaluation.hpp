@@ -102,4 +102,10 @@ struct PaperFusionDataset {
 [[nodiscard]] Table whole_scan_table(const std::string& name, const std::string& title,
                                      std::span<const FusionEvaluation> methods);
 
+// Per method and range band (0-4, 4-6, 6-8, 8-10, 10-12.5, 12.5+ m, the last beyond the paper's
+// fixed window): the seen humans, the share of them each sensor alone calls human, the seen
+// non-humans and how many of them the camera calls human. Throws as evaluate_fusion.
+[[nodiscard]] Table range_table(const std::string& name, const std::string& title,
+                                std::span<const FusionSample> samples, double threshold = 0.5);
+
 }  // namespace ugvwatch::evaluation
