@@ -22,6 +22,7 @@
 #include "ugvwatch/pipeline/pipeline.hpp"
 #include "ugvwatch/replay/laser_recorder.hpp"
 #include "ugvwatch/replay/laser_replay.hpp"
+#include "ugvwatch/replay/recording_reader.hpp"
 #include "ugvwatch/replay/recording_writer.hpp"
 #include "ugvwatch/wiring/laser_options.hpp"
 #include "ugvwatch/wiring/sensor_options.hpp"
@@ -45,6 +46,19 @@ pipeline::PipelineOptions pipeline_options(const config::Config& c, bool replay)
   o.frame_width = c.camera.width;
   o.frame_height = c.camera.height;
   return o;
+}
+
+// From the first to the last record of a recording's laser stream: how long one replay pass lasts.
+replay::Result<std::int64_t> recording_span_ns(const std::string& dir) {
+  auto reader = replay::RecordingReader::open(dir);
+  if (!reader) return reader.error();
+  std::optional<std::int64_t> first;
+  std::int64_t last = 0;
+  while (const auto event = reader.value().next_laser()) {
+    if (!first) first = event->host_ns;
+    last = event->host_ns;
+  }
+  return first ? last - *first : 0;
 }
 
 // Rates over the interval between two heartbeats.
@@ -200,6 +214,17 @@ std::unique_ptr<Daemon::Components> Daemon::build(const config::Config& config, 
       raw->fill_heartbeat(hb, recorded_ns, true);
     });
     c->laser_state = SensorState::ok;
+    // Each further pass is shifted to start a second after the previous one ended, laser and
+    // camera alike, so that stamps keep increasing and scans still meet their frames.
+    std::int64_t pass_ns = 0;
+    if (options_.replay_passes > 1) {
+      const auto span = recording_span_ns(options_.replay_directory);
+      if (!span) {
+        error = "--replay: " + span.error().message;
+        return nullptr;
+      }
+      pass_ns = span.value() + 1'000'000'000;
+    }
     if (replay_frames) {
       auto frames = camera::CameraReplay::open(options_.replay_directory);
       if (!frames) {
@@ -208,37 +233,37 @@ std::unique_ptr<Daemon::Components> Daemon::build(const config::Config& config, 
       }
       c->camera_state = SensorState::ok;
       c->pipeline->set_camera_live(true);
-      c->camera_replay_thread = std::thread([raw = c.get(), speed = options_.replay_speed,
-                                             source = std::make_shared<camera::CameraReplay>(std::move(frames).value())] {
-        source->run(speed, [&](const Frame& f) { raw->pipeline->offer_frame(f); },
-                    [&] { return !raw->replay_stop.load(); });
+      c->camera_replay_thread = std::thread([raw = c.get(), speed = options_.replay_speed, passes = options_.replay_passes,
+                                             pass_ns, dir = options_.replay_directory,
+                                             first = std::make_shared<camera::CameraReplay>(std::move(frames).value())] {
+        std::shared_ptr<camera::CameraReplay> source = first;
+        for (int pass = 0; pass < passes && !raw->replay_stop; ++pass) {
+          if (pass > 0) {
+            auto reopened = camera::CameraReplay::open(dir);
+            if (!reopened) break;
+            source = std::make_shared<camera::CameraReplay>(std::move(reopened).value());
+            source->set_time_offset(pass * pass_ns);
+          }
+          source->run(speed, [&](const Frame& f) { raw->pipeline->offer_frame(f); },
+                      [&] { return !raw->replay_stop.load(); });
+        }
         // Frames are over: scans that still wait for one go on without.
         raw->pipeline->set_camera_live(false);
       });
     }
     c->replay_thread = std::thread([raw = c.get(), speed = options_.replay_speed, passes = options_.replay_passes,
-                                    dir = options_.replay_directory,
+                                    pass_ns, dir = options_.replay_directory,
                                     first = std::make_shared<replay::LaserReplay>(std::move(replay).value())] {
-      // Each further pass is shifted to start a second after the previous one ended.
-      std::int64_t offset = 0;
-      std::int64_t first_ns = 0;
-      std::int64_t last_ns = 0;
       std::shared_ptr<replay::LaserReplay> source = first;
       for (int pass = 0; pass < passes && !raw->replay_stop; ++pass) {
         if (pass > 0) {
           auto reopened = replay::LaserReplay::open(dir);
           if (!reopened) break;
           source = std::make_shared<replay::LaserReplay>(std::move(reopened).value());
-          offset += last_ns - first_ns + 1'000'000'000;
-          source->set_time_offset(offset);
+          source->set_time_offset(pass * pass_ns);
         }
         source->run(
-            speed,
-            [&](const Scan& scan) {
-              if (pass == 0 && first_ns == 0) first_ns = scan.received_ns;
-              if (pass == 0) last_ns = scan.received_ns;
-              raw->pipeline->offer_scan(scan);
-            },
+            speed, [&](const Scan& scan) { raw->pipeline->offer_scan(scan); },
             [&] { return !raw->replay_stop.load(); });
       }
       raw->pipeline->end_of_input();

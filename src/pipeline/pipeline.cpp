@@ -80,7 +80,11 @@ bool Pipeline::offer_scan(const Scan& scan) {
 bool Pipeline::offer_frame(const Frame& frame) {
   ++frames_in_;
   Frame* slot = frames_.try_acquire();
+  // On replay, once the laser input has ended no scan will need another frame: the camera stream's
+  // tail (a recording may hold frames past its last scan) is left out, not waited for, and not
+  // counted as lost, so that the replay's heartbeats do not depend on when the reader stopped.
   while (slot == nullptr && options_.timing == Timing::replay && running_) {
+    if (input_ended_) return false;
     std::this_thread::sleep_for(std::chrono::microseconds(200));
     slot = frames_.try_acquire();
   }

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "daemon_rig.hpp"
+#include "ugvwatch/sim/recording_synthesizer.hpp"
 
 using namespace ugvwatch;
 using namespace std::chrono_literals;
@@ -30,7 +31,7 @@ std::vector<output::DetectionMessage> detections_of(const std::vector<output::Al
   return out;
 }
 
-std::vector<std::string> replay(const fs::path& recording, std::vector<output::AlarmMessage>* parsed = nullptr) {
+std::vector<std::string> replay_run(const fs::path& recording, std::vector<output::AlarmMessage>* parsed = nullptr) {
   testing::UdpCollector alarms;
   daemon::DaemonOptions options;
   options.replay_directory = recording.string();
@@ -70,8 +71,8 @@ TEST_CASE("daemon: replays are deterministic and match the live run", "[daemon][
   }
 
   std::vector<output::AlarmMessage> first_parsed;
-  const auto first = replay(dir, &first_parsed);
-  const auto second = replay(dir);
+  const auto first = replay_run(dir, &first_parsed);
+  const auto second = replay_run(dir);
   REQUIRE(first.size() == second.size());
   REQUIRE(first.size() > 50);
   for (std::size_t i = 0; i < first.size(); ++i) {
@@ -96,4 +97,65 @@ TEST_CASE("daemon: replays are deterministic and match the live run", "[daemon][
     CHECK(a == b);
   }
   fs::remove_all(dir);
+}
+
+TEST_CASE("daemon: a recording replayed pass after pass repeats every pass, camera frames included",
+          "[daemon][replay][camera]") {
+  const auto dir = fs::temp_directory_path() / ("ugvwatch-passes-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  sim::SynthesisOptions synthesis;
+  synthesis.scene = sim::ScenarioKind::gym_static;
+  synthesis.seconds = 3;
+  synthesis.camera_fps = 30;
+  synthesis.render_frame = [](std::int64_t scene_ns, Frame& frame) {
+    frame.width = 752;
+    frame.height = 480;
+    frame.stride = 752;
+    frame.pixels.resize(752u * 480u);
+    for (std::size_t i = 0; i < frame.pixels.size(); ++i)
+      frame.pixels[i] = static_cast<std::uint8_t>((i * 2654435761u + static_cast<std::uint64_t>(scene_ns)) >> 13);
+  };
+  REQUIRE(sim::synthesize_recording(dir, synthesis));
+
+  testing::UdpCollector alarms;
+  daemon::DaemonOptions options;
+  options.replay_directory = dir.string();
+  options.replay_speed = 0;
+  options.replay_passes = 2;
+  testing::DaemonThread daemon(options, testing::daemon_config(1, alarms.port(),
+                                                               {"camera.backend=\"aravis\"", "camera.fps=30.0",
+                                                                "alarm.send_empty=true", "fusion.rule=\"max\""}));
+  daemon.start();
+  const auto messages = alarms.collect(6s);
+  const auto detections = detections_of(messages);
+  CHECK(daemon.join() == 0);
+  fs::remove_all(dir);
+
+  // One datagram per scan and pass; the second pass is the first again, a fixed time later, with
+  // the same humans and the same camera probabilities.
+  REQUIRE(detections.size() == 2 * 120);
+  const auto shift = detections[120].stamp_ns - detections[0].stamp_ns;
+  CHECK(shift > 3'000'000'000);
+  std::size_t with_camera = 0;
+  for (std::size_t i = 0; i < 120; ++i) {
+    const auto& a = detections[i];
+    const auto& b = detections[120 + i];
+    CHECK(b.stamp_ns - a.stamp_ns == shift);
+    REQUIRE(a.humans.size() == b.humans.size());
+    for (std::size_t k = 0; k < a.humans.size(); ++k) {
+      CHECK(a.humans[k].x == b.humans[k].x);
+      CHECK(a.humans[k].p_laser == b.humans[k].p_laser);
+      CHECK(a.humans[k].p_camera == b.humans[k].p_camera);
+      if (b.humans[k].p_camera) ++with_camera;
+    }
+  }
+  INFO("humans seen by the camera in either pass: " << with_camera);
+  // The second pass had frames too: its replay heartbeats count cycles paired with a frame.
+  std::size_t detections_seen = 0, paired_heartbeats_second_pass = 0;
+  for (const auto& m : messages) {
+    if (std::holds_alternative<output::DetectionMessage>(m)) ++detections_seen;
+    const auto* hb = std::get_if<output::HeartbeatMessage>(&m);
+    if (hb != nullptr && detections_seen > 120 && hb->frames_hz > 20.0) ++paired_heartbeats_second_pass;
+  }
+  CHECK(paired_heartbeats_second_pass >= 2);
 }

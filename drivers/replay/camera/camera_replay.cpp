@@ -76,8 +76,8 @@ const Frame* CameraReplay::next_frame() {
       continue;
     }
     frame_.seq = h.sequence;
-    frame_.host_ns = h.exposure_ns;
-    frame_.received_ns = h.received_ns;
+    frame_.host_ns = h.exposure_ns + offset_ns_;
+    frame_.received_ns = h.received_ns + offset_ns_;
     ++counters_.frames;
     return &frame_;
   }

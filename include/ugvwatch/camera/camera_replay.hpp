@@ -24,6 +24,10 @@ class CameraReplay {
   static replay::Result<CameraReplay> open(const std::filesystem::path& dir);
   explicit CameraReplay(replay::RecordingReader reader);
 
+  // Added to every frame's stamps (a soak replays a recording pass after pass, each pass later than
+  // the one before, as the laser replay's offset does). Set before the first next_frame().
+  void set_time_offset(std::int64_t offset_ns) { offset_ns_ = offset_ns; }
+
   // The next frame, as fast as the file reads; nullptr at the end of the recording. The frame (and
   // its pixel buffer, reused) stays valid until the next call.
   const Frame* next_frame();
@@ -43,6 +47,7 @@ class CameraReplay {
   Mono8Converter converter_;
   Frame frame_;
   CameraReplayCounters counters_;
+  std::int64_t offset_ns_ = 0;
 };
 
 }  // namespace ugvwatch::camera
