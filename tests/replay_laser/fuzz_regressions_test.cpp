@@ -51,6 +51,14 @@ std::span<const std::byte> bytes_of(const std::string& text) {
   return std::as_bytes(std::span(text));
 }
 
+std::string parameters_reply() {
+  return reply("PP;t", "00",
+               {info("MODL", "UTM-30LX-EW"), info("DMIN", "23"), info("DMAX", "60000"), info("ARES", "1440"),
+                info("AMIN", "0"), info("AMAX", "1080"), info("AFRT", "540"), info("SCAN", "2400")});
+}
+
+constexpr std::int64_t kStartNs = 1'765'700'000'000'000'000;
+
 struct ScratchDir {
   fs::path path = fs::temp_directory_path() /
                   ("ugvwatch-fuzz-regression-" + std::to_string(::getpid()) + "-" +
@@ -74,13 +82,10 @@ TEST_CASE(
     auto writer = replay::RecordingWriter::create(dir.path, manifest, replay::RecordingOptions{true, false});
     REQUIRE(writer.ok());
     const std::string sent = "PP;t\nMD0000000201000;t\n";
-    const std::string parameters =
-        reply("PP;t", "00",
-              {info("MODL", "UTM-30LX-EW"), info("DMIN", "23"), info("DMAX", "60000"), info("ARES", "1440"),
-               info("AMIN", "0"), info("AMAX", "1080"), info("AFRT", "540"), info("SCAN", "2400")});
-    const std::string first_read = parameters + reply("MD0000000201000;t", "00", {}) + scan(1000, 500);
+    const std::string first_read =
+        parameters_reply() + reply("MD0000000201000;t", "00", {}) + scan(1000, 500);
     const std::string second_read = scan(1025, 600) + scan(1050, 700);  // two scans in one read
-    const std::int64_t t0 = 1'765'700'000'000'000'000;
+    const std::int64_t t0 = kStartNs;
     REQUIRE(
         writer->append_laser(replay::LaserEventType::connected, t0, bytes_of("tcp://127.0.0.1:10940")).ok());
     REQUIRE(writer->append_laser(replay::LaserEventType::sent, t0 + 1'000, bytes_of(sent)).ok());
@@ -101,4 +106,40 @@ TEST_CASE(
   CHECK(ranges == std::vector<std::vector<std::uint32_t>>{{500, 501, 502}, {600, 601, 602}, {700, 701, 702}});
   CHECK(seqs == std::vector<std::uint64_t>{0, 1, 2});
   CHECK(replay->counters().scans == 3);
+}
+
+TEST_CASE(
+    "fuzz regression: a laser record stamped with no CLOCK_REALTIME time is skipped, not fed to the clock") {
+  // A TM1 command recorded as sent at -9.1e18 ns made the sync sample's round trip overflow int64
+  // (undefined behaviour), and the garbage sample then anchored the device clock.
+  ScratchDir dir;
+  replay::Manifest manifest;
+  manifest.node = "test";
+  const std::int64_t t0 = kStartNs;
+  {
+    auto writer = replay::RecordingWriter::create(dir.path, manifest, replay::RecordingOptions{true, false});
+    REQUIRE(writer.ok());
+    const std::string received = parameters_reply() + reply("TM0;t", "00", {}) +
+                                 reply("TM1;t", "00", {checked(encoded(900, 4))}) +
+                                 reply("MD0000000201000;t", "00", {}) + scan(1000, 500);
+    REQUIRE(
+        writer->append_laser(replay::LaserEventType::connected, t0, bytes_of("tcp://127.0.0.1:10940")).ok());
+    REQUIRE(writer->append_laser(replay::LaserEventType::sent, t0 + 1'000, bytes_of("PP;t\nTM0;t\n")).ok());
+    REQUIRE(
+        writer->append_laser(replay::LaserEventType::sent, -9'144'551'572'281'736'216, bytes_of("TM1;t\n"))
+            .ok());
+    REQUIRE(
+        writer->append_laser(replay::LaserEventType::sent, t0 + 2'000, bytes_of("MD0000000201000;t\n")).ok());
+    REQUIRE(writer->append_laser(replay::LaserEventType::received, t0 + 30'000'000, bytes_of(received)).ok());
+    REQUIRE(writer->close().ok());
+  }
+  auto replay = replay::LaserReplay::open(dir.path);
+  REQUIRE(replay.ok());
+  const Scan* s = replay->next_scan();
+  REQUIRE(s != nullptr);
+  CHECK(s->ranges_mm == std::vector<std::uint32_t>{500, 501, 502});
+  // Without a usable TM1 sample the scan is placed one scan period (25 ms) before it arrived.
+  CHECK(s->host_ns == t0 + 30'000'000 - 25'000'000);
+  CHECK(replay->counters().unsolicited == 1);  // the TM1 reply: its command was never fed
+  CHECK(replay->next_scan() == nullptr);
 }

@@ -7,6 +7,13 @@
 
 namespace ugvwatch::replay {
 
+namespace {
+// Recorded times feed the device clock estimation, whose arithmetic assumes real CLOCK_REALTIME
+// readings; 0 (1970) to 2^62 ns (2116) leaves it the headroom of their sums and differences.
+constexpr std::int64_t kLatestPlausibleNs = std::int64_t{1} << 62;
+bool plausible_time(std::int64_t ns) { return ns >= 0 && ns <= kLatestPlausibleNs; }
+}  // namespace
+
 struct LaserReplay::State {
   explicit State(RecordingReader r)
       : reader(std::move(r)),
@@ -43,6 +50,11 @@ const Scan* LaserReplay::next_scan() {
     if (!event) return nullptr;
     const std::span<const char> bytes(reinterpret_cast<const char*>(event->bytes.data()), event->bytes.size());
     const std::string_view text(bytes.data(), bytes.size());
+    if (!plausible_time(event->host_ns) || !plausible_time(event->host_ns + s.offset_ns)) {
+      spdlog::warn("replay laser: {} record stamped {} ns skipped: not a CLOCK_REALTIME time (0 to 2^62 ns)",
+                   to_string(event->type), event->host_ns);
+      continue;
+    }
     const auto t = event->host_ns + s.offset_ns;
     switch (event->type) {
       case LaserEventType::connected: s.stream.on_connected(t, text); break;
