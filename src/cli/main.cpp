@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
     add(ugvwatch::cli::add_train_vision);
     add(ugvwatch::cli::add_train_laser);
     add(ugvwatch::cli::add_eval);
+    add(ugvwatch::cli::add_calibrate_camera);
+    add(ugvwatch::cli::add_calibrate_extrinsic);
     return v;
   }();
 

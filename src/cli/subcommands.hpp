@@ -18,5 +18,7 @@ Runner add_listen(CLI::App& app);
 Runner add_train_vision(CLI::App& app);
 Runner add_train_laser(CLI::App& app);
 Runner add_eval(CLI::App& app);
+Runner add_calibrate_camera(CLI::App& app);
+Runner add_calibrate_extrinsic(CLI::App& app);
 
 }  // namespace ugvwatch::cli

@@ -9,3 +9,11 @@ ugvwatch_test(test_calibration
   LIBS ugvwatch_calibration ugvwatch_config opencv_calib3d opencv_imgproc opencv_imgcodecs
   TIMEOUT 300)
 
+# The two subcommands end to end need the built command-line tool (absent from a partial build).
+if(TARGET ugvwatch)
+  ugvwatch_test(test_calibration_cli SOURCES synthetic_views.cpp test_calibration_cli.cpp
+    LIBS ugvwatch_calibration ugvwatch_config opencv_calib3d opencv_imgproc opencv_imgcodecs
+    TIMEOUT 300)
+  target_compile_definitions(test_calibration_cli PRIVATE UGVWATCH_CLI_PATH="$<TARGET_FILE:ugvwatch>")
+  add_dependencies(test_calibration_cli ugvwatch)
+endif()
