@@ -6,7 +6,9 @@ ugvwatch_test(test_calibration
     test_extrinsic_calibration.cpp
     test_views_file.cpp
     test_calibration_toml.cpp
-  LIBS ugvwatch_calibration ugvwatch_config opencv_calib3d opencv_imgproc opencv_imgcodecs
+    test_views_recording.cpp
+  LIBS ugvwatch_calibration ugvwatch_config ugvwatch_replay_laser ugvwatch_sim_sources opencv_calib3d
+       opencv_imgproc opencv_imgcodecs
   TIMEOUT 300)
 
 # The two subcommands end to end need the built command-line tool (absent from a partial build).
