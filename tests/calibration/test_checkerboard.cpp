@@ -63,7 +63,7 @@ TEST_CASE("corners found on a rendered board match their true projection", "[cal
   CHECK_FALSE(find_board_corners(blank, board).has_value());
 }
 
-TEST_CASE("--images takes files, directories and globs, each file once", "[calibration]") {
+TEST_CASE("image arguments: files, directories and globs, each file once", "[calibration]") {
   testing::TempDir dir;
   const cv::Mat pixel(2, 2, CV_8U, cv::Scalar(0));
   fs::create_directories(dir.path / "set");
