@@ -79,3 +79,60 @@ TEST_CASE("daemon: a GigE Vision camera on the loopback, streamed by the Aravis 
   CHECK(in_view_with_camera * 10 >= in_view * 8);
   CHECK(with_camera >= in_view_with_camera);
 }
+
+TEST_CASE("daemon: a GigE camera that vanishes leaves the daemon laser-only, and is streamed again when it is back",
+          "[daemon][fault][camera][aravis]") {
+  testing::UdpCollector alarms;
+  auto config = testing::daemon_config(1, alarms.port(),
+                                       {"camera.backend=\"aravis\"", "camera.id=\"127.0.0.1\"", "camera.fps=20.0",
+                                        "alarm.heartbeat_hz=5.0", "alarm.send_empty=true"});
+  std::shared_ptr<const vision::synthesis::SpriteLibrary> sprites;
+  try {
+    sprites = sim::load_sample_sprites(std::filesystem::path(UGVWATCH_TEST_CACHE) / "sprites");
+  } catch (const std::exception& e) {
+    FAIL(e.what());
+  }
+  auto renderer = std::make_shared<const sim::SceneFrameRenderer>(config.calibration, config.camera.width,
+                                                                  config.camera.height, sprites);
+  sim::SimulatedSensor sensor({}, std::make_unique<sim::SceneScanSource>(kScene, kSeed, kSceneStartNs));
+  const auto epoch_ns = realtime_ns();
+  sensor.start();
+  config.laser.address.endpoint.port = sensor.port();
+  const auto make_camera = [&] {
+    return std::make_unique<sim::FakeGigECamera>(
+        "127.0.0.1", std::make_unique<sim::SceneSimulator>(kScene, kSeed), renderer, epoch_ns, kSceneStartNs);
+  };
+  auto camera = make_camera();
+
+  testing::DaemonThread daemon({}, config);
+  daemon.start();
+  const auto before = alarms.collect(4s);
+  camera.reset();  // unplugged
+  const auto without = alarms.collect(6s);
+  camera = make_camera();  // plugged back in
+  const auto after = alarms.collect(8s);
+  CHECK(daemon.stop() == 0);
+
+  const auto camera_states = [](const std::vector<output::AlarmMessage>& ms) {
+    std::vector<SensorState> states;
+    for (const auto& m : ms) {
+      if (const auto* hb = std::get_if<output::HeartbeatMessage>(&m)) states.push_back(hb->camera);
+    }
+    return states;
+  };
+  const auto cycles = [](const std::vector<output::AlarmMessage>& ms) {
+    return std::count_if(ms.begin(), ms.end(), [](const auto& m) { return std::holds_alternative<output::DetectionMessage>(m); });
+  };
+  const auto sb = camera_states(before), sw = camera_states(without), sa = camera_states(after);
+  REQUIRE_FALSE(sb.empty());
+  REQUIRE_FALSE(sw.empty());
+  REQUIRE_FALSE(sa.empty());
+  CHECK(sb.back() == SensorState::ok);
+  // Gone: the heartbeat says so (stale, then down), and the laser goes on at full rate.
+  CHECK(std::any_of(sw.begin(), sw.end(), [](SensorState s) { return s == SensorState::down; }));
+  CHECK(sw.back() != SensorState::ok);
+  CHECK(cycles(without) >= 200);
+  // Back: found and streamed again without any intervention.
+  CHECK(sa.back() == SensorState::ok);
+  CHECK(cycles(after) >= 250);
+}
