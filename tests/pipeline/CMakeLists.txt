@@ -1,1 +1,2 @@
-ugvwatch_test(test_pipeline SOURCES test_synchronizer.cpp LIBS ugvwatch_pipeline)
+ugvwatch_test(test_pipeline SOURCES test_synchronizer.cpp test_shedding.cpp
+  LIBS ugvwatch_pipeline ugvwatch_sim_scene)
