@@ -557,6 +557,16 @@ std::vector<Setting> build_settings() {
   tracking("delete_misses", &TrackingSettings::delete_misses, integer(1, 10000));
   tracking("process_noise", &TrackingSettings::process_noise, number(above(0.0, 100.0)));
   tracking("measurement_noise", &TrackingSettings::measurement_noise, number(above(0.0, 10.0)));
+  tracking("odometry", &TrackingSettings::odometry, text([](const std::string& value) -> std::string {
+             if (value.empty()) return "";
+             auto parsed = parse_udp_destination(value);
+             if (!parsed) return parsed.errors().front().message;
+             if (parsed.value().endpoint.kind == HostKind::name)
+               return "\"" + value + "\": the odometry input binds to an address, not a host name (e.g. \"127.0.0.1:5601\")";
+             if (parsed.value().delivery != Delivery::unicast)
+               return "\"" + value + "\": the odometry input binds to a unicast address (e.g. \"127.0.0.1:5601\")";
+             return "";
+           }));
   // [alarm]
   s.push_back(
       make("alarm", "destinations", R::output, &Config::alarm, &AlarmSettings::destinations, destinations()));

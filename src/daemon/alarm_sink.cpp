@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/common/logging.hpp"
 
 namespace ugvwatch::daemon {
@@ -23,9 +24,18 @@ AlarmSink::AlarmSink(const config::Config& config, output::AlarmPublisher& publi
 void AlarmSink::track(std::int64_t stamp_ns) {
   tracked_humans_.clear();
   for (const auto& h : message_.humans) tracked_humans_.push_back({h.x, h.y, h.p});
+  // The motion since the previous scan, from odometry at most half a second old.
+  std::optional<tracking::Odometry> motion;
+  if (odometry_ != nullptr && last_tracked_ns_ && stamp_ns > *last_tracked_ns_) {
+    if (const auto sample = odometry_->latest(realtime_ns(), 500'000'000)) {
+      motion = tracking::motion_from_velocity(sample->speed_mps, sample->yaw_rate_rps,
+                                              static_cast<double>(stamp_ns - *last_tracked_ns_) / 1e9);
+    }
+  }
+  last_tracked_ns_ = stamp_ns;
   const tracking::TrackerOutput* out = nullptr;
   try {
-    out = &tracker_->update(stamp_ns, tracked_humans_);
+    out = &tracker_->update(stamp_ns, tracked_humans_, motion);
   } catch (const std::invalid_argument& e) {
     // A scan stamped at or before the last one (a clock step, a replay that starts over): the
     // tracks cannot be carried back in time, so they start afresh from this scan.

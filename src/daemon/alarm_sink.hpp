@@ -10,6 +10,7 @@
 #include <optional>
 #include <vector>
 
+#include "odometry_input.hpp"
 #include "ugvwatch/config/config.hpp"
 #include "ugvwatch/output/alarm_publisher.hpp"
 #include "ugvwatch/pipeline/cycle.hpp"
@@ -31,6 +32,10 @@ class AlarmSink final : public pipeline::CycleSink {
 
   [[nodiscard]] std::uint64_t datagrams() const { return datagrams_; }
 
+  // Live, with tracking.odometry set: the robot's motion between scans comes from there, so that
+  // velocities are over ground. `odometry` must outlive the sink.
+  void set_odometry(const OdometryInput* odometry) { odometry_ = odometry; }
+
  private:
   void track(std::int64_t stamp_ns);
 
@@ -46,6 +51,8 @@ class AlarmSink final : public pipeline::CycleSink {
   std::uint64_t datagrams_ = 0;
   std::optional<tracking::Tracker> tracker_;
   std::vector<tracking::Detection> tracked_humans_;
+  const OdometryInput* odometry_ = nullptr;
+  std::optional<std::int64_t> last_tracked_ns_;
 };
 
 }  // namespace ugvwatch::daemon

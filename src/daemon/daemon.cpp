@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "alarm_sink.hpp"
+#include "odometry_input.hpp"
 #include "vision_stage.hpp"
 #include "ugvwatch/camera/camera.hpp"
 #include "ugvwatch/camera/camera_recorder.hpp"
@@ -77,6 +78,7 @@ struct Daemon::Components {
   config::Config config;
   bool replay = false;
 
+  std::unique_ptr<OdometryInput> odometry;  // before the sink, which reads it, so it is destroyed after
   std::mutex publisher_mutex;
   std::unique_ptr<output::AlarmPublisher> publisher;
   std::unique_ptr<AlarmSink> sink;
@@ -183,6 +185,16 @@ std::unique_ptr<Daemon::Components> Daemon::build(const config::Config& config, 
   }
   c->publisher = std::make_unique<output::AlarmPublisher>(config.node.name, std::move(sender).value());
   c->sink = std::make_unique<AlarmSink>(config, *c->publisher, c->publisher_mutex);
+  // Odometry is a live input: a replay has none recorded, and tracks on replay stay robot-relative.
+  if (!c->replay && config.tracking.enabled && !config.tracking.odometry.empty()) {
+    auto odometry = OdometryInput::open(config.tracking.odometry);
+    if (!odometry) {
+      error = odometry.error().message;
+      return nullptr;
+    }
+    c->odometry = std::move(odometry).value();
+    c->sink->set_odometry(c->odometry.get());
+  }
 
   // The camera stage runs when there is a camera (or, on replay, recorded frames) and vision is on.
   const bool camera_configured = config.camera.backend != config::CameraBackend::none;

@@ -2,6 +2,7 @@
 // decoded datagrams, checked against the simulator's ground truth.
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <cmath>
 #include <map>
 
@@ -9,6 +10,7 @@
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/laser/laser_detector.hpp"
 #include "ugvwatch/laser/model_io.hpp"
+#include "ugvwatch/output/udp_sender.hpp"
 #include "ugvwatch/sim/scene_simulator.hpp"
 
 using namespace ugvwatch;
@@ -192,4 +194,69 @@ TEST_CASE("daemon: with tracking on, a person keeps one id over the scans and ca
     CHECK(best * 10 >= total * 9);
   }
   CHECK(speed_checked > 10);
+}
+
+TEST_CASE("daemon: odometry makes track velocities over ground; anything else sent to its port is ignored",
+          "[daemon][e2e][tracking][fault]") {
+  testing::UdpCollector alarms;
+  std::uint16_t odometry_port = 0;
+  {
+    testing::UdpCollector probe;  // a free loopback port, released for the daemon to bind
+    odometry_port = probe.port();
+  }
+  const auto boot_ns = realtime_ns();
+  sim::SimulatedSensor sensor({}, std::make_unique<sim::SceneScanSource>(kScene, kSeed));
+  sensor.start();
+  testing::DaemonThread daemon(
+      {}, testing::daemon_config(sensor.port(), alarms.port(),
+                                 {"tracking.enabled=true",
+                                  "tracking.odometry=\"127.0.0.1:" + std::to_string(odometry_port) + "\""}));
+  daemon.start();
+  // The robot claims to drive forward at 1 m/s (it stands still in the scene): people then move
+  // 1 m/s faster forward over ground than relative to it. Garbage between the samples is ignored.
+  std::atomic<bool> sending{true};
+  std::thread odometry([&] {
+    output::UdpSenderOptions o;
+    o.destinations.push_back(
+        config::UdpDestination{{"127.0.0.1", odometry_port, config::HostKind::ipv4}, config::Delivery::unicast});
+    auto sender = output::UdpSender::open(o);
+    if (!sender) return;
+    const std::vector<std::string> junk = {"{\"type\":\"odometry\",\"v\":1e9,\"w\":0}", "not json",
+                                           "{\"type\":\"heartbeat\"}", "{\"type\":\"odometry\",\"v\":\"fast\",\"w\":0}"};
+    for (std::size_t k = 0; sending; ++k) {
+      sender.value()->send(R"({"type":"odometry","v":1.0,"w":0.0})");
+      sender.value()->send(junk[k % junk.size()]);
+      std::this_thread::sleep_for(20ms);
+    }
+  });
+  const auto messages = alarms.collect(5s);
+  sending = false;
+  odometry.join();
+  CHECK(daemon.stop() == 0);
+
+  sim::SceneSimulator truth(kScene, kSeed);
+  std::map<std::uint64_t, std::size_t> reports_of_track;
+  double sum_dvx = 0, sum_dvy = 0;
+  std::size_t n = 0;
+  for (const auto& m : messages) {
+    const auto* d = std::get_if<output::DetectionMessage>(&m);
+    if (d == nullptr) continue;
+    const auto index = std::llround(static_cast<double>(d->stamp_ns - boot_ns) / kScanPeriodNs);
+    if (index < 0) continue;
+    const auto scene = truth.scan_at(index * kScanPeriodNs);
+    for (const auto& h : d->humans) {
+      if (!h.vx || ++reports_of_track[h.id] <= 40) continue;  // settled tracks only
+      for (const auto& p : scene.people) {
+        if (std::hypot(p.position_laser.x - h.x, p.position_laser.y - h.y) > 0.4) continue;
+        sum_dvx += *h.vx - p.velocity_laser.x;
+        sum_dvy += *h.vy - p.velocity_laser.y;
+        ++n;
+      }
+    }
+  }
+  INFO("settled reports matched to a person: " << n);
+  REQUIRE(n > 50);
+  // On average the velocity is the person's own plus the claimed forward speed of the robot.
+  CHECK(sum_dvx / static_cast<double>(n) == Approx(1.0).margin(0.25));
+  CHECK(sum_dvy / static_cast<double>(n) == Approx(0.0).margin(0.25));
 }

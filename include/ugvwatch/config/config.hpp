@@ -146,6 +146,9 @@ struct TrackingSettings {
   int delete_misses = 20;           // cycles without a detection before a track is dropped
   double process_noise = 2.0;       // m/s^2, white-acceleration standard deviation
   double measurement_noise = 0.10;  // m, standard deviation of a cluster centroid
+  // "ADDR:PORT" (a literal address) where the daemon receives the robot's odometry as UDP/JSON
+  // (docs/alarms.md, "Odometry input"); "" = none, velocities are then relative to the robot.
+  std::string odometry;
   friend bool operator==(const TrackingSettings&, const TrackingSettings&) = default;
 };
 

@@ -1,0 +1,108 @@
+#include "odometry_input.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "ugvwatch/common/clock.hpp"
+#include "ugvwatch/common/logging.hpp"
+
+namespace ugvwatch::daemon {
+
+namespace {
+
+// Bounds of a ground vehicle: anything beyond is a broken sender, not a fast robot.
+constexpr double kMaxSpeedMps = 30.0;
+constexpr double kMaxYawRateRps = 10.0;
+
+std::optional<double> bounded_number(const nlohmann::json& object, const char* key, double bound, std::string& problem) {
+  const auto it = object.find(key);
+  if (it == object.end()) {
+    problem = std::string("\"") + key + "\" is missing";
+    return std::nullopt;
+  }
+  if (!it->is_number()) {
+    problem = std::string("\"") + key + "\" is not a number";
+    return std::nullopt;
+  }
+  const double value = it->get<double>();
+  if (!std::isfinite(value) || std::abs(value) > bound) {
+    problem = std::string("\"") + key + "\" is outside [-" + std::to_string(bound) + ", " + std::to_string(bound) + "]";
+    return std::nullopt;
+  }
+  return value;
+}
+
+}  // namespace
+
+OdometryParse parse_odometry(std::string_view datagram) {
+  OdometryParse out;
+  const auto root = nlohmann::json::parse(datagram.begin(), datagram.end(), nullptr, false);
+  if (root.is_discarded() || !root.is_object()) {
+    out.problem = "not a JSON object";
+    return out;
+  }
+  const auto type = root.find("type");
+  if (type == root.end() || !type->is_string() || type->get<std::string>() != "odometry") {
+    out.problem = "\"type\" is not \"odometry\"";
+    return out;
+  }
+  OdometrySample sample;
+  const auto v = bounded_number(root, "v", kMaxSpeedMps, out.problem);
+  if (!v) return out;
+  const auto w = bounded_number(root, "w", kMaxYawRateRps, out.problem);
+  if (!w) return out;
+  sample.speed_mps = *v;
+  sample.yaw_rate_rps = *w;
+  out.sample = sample;
+  return out;
+}
+
+output::Result<std::unique_ptr<OdometryInput>> OdometryInput::open(const std::string& address) {
+  auto bind = output::parse_bind_address(address);
+  if (!bind) return output::Error{"tracking.odometry: " + bind.error().message};
+  output::ReceiverOptions options;
+  options.bind = bind.value();
+  auto receiver = output::DatagramReceiver::open(options);
+  if (!receiver) return output::Error{"tracking.odometry: " + address + ": " + receiver.error().message};
+  return std::unique_ptr<OdometryInput>(new OdometryInput(std::move(receiver).value()));
+}
+
+OdometryInput::OdometryInput(std::unique_ptr<output::DatagramReceiver> receiver)
+    : receiver_(std::move(receiver)), thread_([this] { run(); }) {}
+
+OdometryInput::~OdometryInput() {
+  stopping_ = true;
+  if (thread_.joinable()) thread_.join();
+}
+
+void OdometryInput::run() {
+  while (!stopping_) {
+    auto got = receiver_->receive(std::chrono::milliseconds(100));
+    if (!got) {
+      spdlog::warn("odometry: {}", got.error().message);
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      continue;
+    }
+    if (!got.value()) continue;
+    auto parsed = parse_odometry(got.value()->bytes);
+    if (!parsed.sample) {
+      if (rejected_++ % 100 == 0) {
+        spdlog::warn("odometry: a datagram from {} ignored: {} ({} so far)", got.value()->source.to_string(),
+                     parsed.problem, rejected_.load());
+      }
+      continue;
+    }
+    parsed.sample->received_ns = realtime_ns();
+    std::lock_guard lock(mutex_);
+    latest_ = parsed.sample;
+    ++accepted_;
+  }
+}
+
+std::optional<OdometrySample> OdometryInput::latest(std::int64_t now_ns, std::int64_t max_age_ns) const {
+  std::lock_guard lock(mutex_);
+  if (!latest_ || now_ns - latest_->received_ns > max_age_ns) return std::nullopt;
+  return latest_;
+}
+
+}  // namespace ugvwatch::daemon
