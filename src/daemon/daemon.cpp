@@ -247,8 +247,9 @@ std::unique_ptr<Daemon::Components> Daemon::build(const config::Config& config, 
       c->pipeline->set_camera_live(true);
       c->camera_replay_thread = std::thread([raw = c.get(), speed = options_.replay_speed, passes = options_.replay_passes,
                                              pass_ns, dir = options_.replay_directory,
-                                             first = std::make_shared<camera::CameraReplay>(std::move(frames).value())] {
-        std::shared_ptr<camera::CameraReplay> source = first;
+                                             first = std::make_shared<camera::CameraReplay>(std::move(frames).value())]() mutable {
+        // Taken out of the capture, so that a pass's files are closed when the next pass opens its own.
+        std::shared_ptr<camera::CameraReplay> source = std::move(first);
         for (int pass = 0; pass < passes && !raw->replay_stop; ++pass) {
           if (pass > 0) {
             auto reopened = camera::CameraReplay::open(dir);
@@ -265,8 +266,8 @@ std::unique_ptr<Daemon::Components> Daemon::build(const config::Config& config, 
     }
     c->replay_thread = std::thread([raw = c.get(), speed = options_.replay_speed, passes = options_.replay_passes,
                                     pass_ns, dir = options_.replay_directory,
-                                    first = std::make_shared<replay::LaserReplay>(std::move(replay).value())] {
-      std::shared_ptr<replay::LaserReplay> source = first;
+                                    first = std::make_shared<replay::LaserReplay>(std::move(replay).value())]() mutable {
+      std::shared_ptr<replay::LaserReplay> source = std::move(first);
       for (int pass = 0; pass < passes && !raw->replay_stop; ++pass) {
         if (pass > 0) {
           auto reopened = replay::LaserReplay::open(dir);
