@@ -54,6 +54,10 @@ Visibility extract_region(const cv::Mat& frame, const cv::Rect& region, cv::Mat&
   const int left = inside.x - region.x;
   const int bottom = region.y + region.height - (inside.y + inside.height);
   const int right = region.x + region.width - (inside.x + inside.width);
+  // `out` may still be a view into this frame (or an earlier one) from a region that needed no
+  // padding: written into, it would overwrite the frame itself. Padded regions get storage of
+  // their own, which later padded regions of the same size reuse.
+  if (out.u == nullptr || out.isSubmatrix() || out.u == frame.u) out.release();
   cv::copyMakeBorder(frame(inside), out, top, bottom, left, right, cv::BORDER_REPLICATE);
   return Visibility::seen;
 }

@@ -75,3 +75,24 @@ TEST_CASE("vision: regions cut by the border are padded or, when mostly outside,
   // Exactly half inside still counts as seen.
   CHECK(extract_region(frame, cv::Rect(752 - 50, 100, 100, 100), out) == Visibility::seen);
 }
+
+TEST_CASE("vision: a padded region never writes into the frame a previous region was a view of", "[vision][roi]") {
+  // The frame as the pipeline hands it over: a header over the driver's pixel buffer.
+  std::vector<std::uint8_t> pixels(480u * 752u);
+  for (std::size_t i = 0; i < pixels.size(); ++i) pixels[i] = static_cast<std::uint8_t>((i * 7) % 253);
+  const cv::Mat frame(480, 752, CV_8UC1, pixels.data());
+  const auto original = pixels;
+  cv::Mat out;
+  // First a region inside the image (a view), then one of the same size cut by the top border:
+  // the padding must go to storage of its own, not through the view into the frame.
+  REQUIRE(extract_region(frame, cv::Rect(200, 100, 96, 192), out) == Visibility::seen);
+  REQUIRE(extract_region(frame, cv::Rect(300, -40, 96, 192), out) == Visibility::seen);
+  CHECK(pixels == original);
+  CHECK(cv::countNonZero(out.rowRange(40, 192) != frame(cv::Rect(300, 0, 96, 152))) == 0);
+  // Also when the view came from an OpenCV-allocated frame.
+  cv::Mat owned = frame.clone();
+  const cv::Mat before = owned.clone();
+  REQUIRE(extract_region(owned, cv::Rect(0, 0, 752, 480), out) == Visibility::seen);  // the whole frame
+  REQUIRE(extract_region(owned, cv::Rect(-10, 0, 752, 480), out) == Visibility::seen);
+  CHECK(cv::countNonZero(owned != before) == 0);
+}
