@@ -13,6 +13,8 @@
 #include "ugvwatch/evaluation/real_scans.hpp"
 #include "ugvwatch/evaluation/training_scenes.hpp"
 #include "ugvwatch/laser/model_io.hpp"
+#include "ugvwatch/tracking/tracker_params.hpp"
+#include "ugvwatch/tracking/tracking_evaluation.hpp"
 #include "ugvwatch/sim/scene_camera.hpp"
 #include "ugvwatch/vision/svm_model.hpp"
 #include "ugvwatch/wiring/laser_options.hpp"
@@ -46,6 +48,7 @@ struct Options {
   std::string vision_model;  // empty: the configuration's vision.model
   std::string sprite_cache = (std::filesystem::temp_directory_path() / "ugvwatch-sprites").string();
   bool skip_fusion = false;
+  bool skip_tracking = false;
 };
 
 // Frame backgrounds (index into the synthesizer's defaults): a street for the outdoor scene, a
@@ -154,6 +157,15 @@ int run(const Options& o) {
     report.heading(1, "Evaluation");
     ev::add_laser_evaluation(report, o.out, plan, progress);
     ev::add_fusion_evaluation(report, o.out, fusion, progress);
+    if (!o.skip_tracking) {
+      // The daemon's tracker on the shipped laser model's humans, scored against the simulator.
+      tracking::TrackingEvaluationSettings settings;
+      settings.tracker = tracking::tracker_params(config->tracking);
+      settings.segmentation = plan.segmentation;
+      settings.human_threshold = config->laser_model.threshold;
+      const auto scenarios = tracking::default_tracking_scenarios();
+      tracking::add_tracking_evaluation(report, scenarios, *plan.model, settings, progress);
+    }
     report.write(o.out);
     std::cout << report.markdown();
     std::cerr << "eval: wrote " << o.out << "/evaluation.md, " << report.tables().size()
@@ -222,6 +234,7 @@ Runner add_eval(CLI::App& app) {
                   "directory where the pedestrian sprites of the camera frames are cached")
       ->capture_default_str();
   sub->add_flag("--skip-fusion", o->skip_fusion, "leave out the fusion tables and the camera calibration");
+  sub->add_flag("--skip-tracking", o->skip_tracking, "leave out the tracking evaluation (CLEAR-MOT)");
   return [o] { return run(*o); };
 }
 
