@@ -25,6 +25,13 @@ void prepare_slots(SpscPoolQueue<T>& queue, Prepare prepare) {
   }
   for (T* slot : taken) queue.release(slot);
 }
+// On replay the settling rule that guesses the next frame's stamp is off (see SyncOptions).
+SyncOptions replay_sync(const PipelineOptions& options) {
+  SyncOptions sync = options.sync;
+  if (options.timing == Timing::replay) sync.settle_by_frame_interval = false;
+  return sync;
+}
+
 }  // namespace
 
 Pipeline::Pipeline(PipelineOptions options, std::unique_ptr<laser::LaserDetector> laser,
@@ -35,7 +42,7 @@ Pipeline::Pipeline(PipelineOptions options, std::unique_ptr<laser::LaserDetector
       sink_(sink),
       scans_(options.scan_queue, &wakeup_),
       frames_(options.frame_queue, &wakeup_),
-      sync_(options.sync),
+      sync_(replay_sync(options)),
       latencies_ms_(kLatencyWindow, 0.0) {
   prepare_slots(scans_, [](Scan& s) {
     s.ranges_mm.reserve(1081);
@@ -80,11 +87,11 @@ bool Pipeline::offer_scan(const Scan& scan) {
 bool Pipeline::offer_frame(const Frame& frame) {
   ++frames_in_;
   Frame* slot = frames_.try_acquire();
-  // On replay, once the laser input has ended no scan will need another frame: the camera stream's
-  // tail (a recording may hold frames past its last scan) is left out, not waited for, and not
-  // counted as lost, so that the replay's heartbeats do not depend on when the reader stopped.
+  // On replay, once the pipeline has processed every scan no frame is needed any more: the camera
+  // stream's tail (a recording may hold frames past its last scan) is left out, not waited for, and
+  // not counted as lost, so that the replay's heartbeats do not depend on when the reader stopped.
   while (slot == nullptr && options_.timing == Timing::replay && running_) {
-    if (input_ended_) return false;
+    if (thread_done_) return false;
     std::this_thread::sleep_for(std::chrono::microseconds(200));
     slot = frames_.try_acquire();
   }
@@ -104,15 +111,18 @@ void Pipeline::set_camera_live(bool live) {
 
 void Pipeline::end_of_input() {
   input_ended_ = true;
-  camera_live_ = false;
+  // Live there is nothing to wait for any more. On replay the camera stream ends by itself
+  // (set_camera_live(false) from its reader): its frames still pair with the last scans.
+  if (options_.timing == Timing::live) camera_live_ = false;
   wakeup_.notify();
 }
 
 std::int64_t Pipeline::now_ns() const {
   if (options_.timing == Timing::live) return realtime_ns();
-  // On replay, time is what the data says: only as far as every live stream has reached.
-  if (input_ended_) return std::numeric_limits<std::int64_t>::max() / 2;
-  return camera_live_ ? std::min(replay_scan_time_, replay_frame_time_) : replay_scan_time_;
+  // On replay, time is what the data says: only as far as every stream that goes on has reached.
+  constexpr auto end_of_time = std::numeric_limits<std::int64_t>::max() / 2;
+  const auto scan_time = input_ended_ ? end_of_time : replay_scan_time_;
+  return frames_to_come_ ? std::min(scan_time, replay_frame_time_) : scan_time;
 }
 
 void Pipeline::drain(std::int64_t& now) {
@@ -138,7 +148,10 @@ void Pipeline::drain(std::int64_t& now) {
     sync_.push_scan(*s, arrived);
     scans_.release(s);
   }
-  sync_.set_camera_live(camera_live_.load() && camera_ != nullptr);
+  // On replay the camera's end is a point in its stream: the frames it offered before it ended
+  // still pair with their scans, however far its reader ran ahead of this thread.
+  frames_to_come_ = camera_ != nullptr && (camera_live_.load() || (replay && frames_.backlog() > 0));
+  sync_.set_camera_live(frames_to_come_);
   now = now_ns();
 }
 
@@ -196,6 +209,7 @@ void Pipeline::run() {
   }
   std::lock_guard lock(idle_mutex_);
   finished_ = true;
+  thread_done_ = true;
   idle_cv_.notify_all();
 }
 

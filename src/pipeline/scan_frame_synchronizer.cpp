@@ -65,6 +65,7 @@ bool ScanFrameSynchronizer::settled(std::int64_t stamp) const {
   if (newest >= stamp) return true;
   // The next frame comes at newest + interval or later; it cannot be nearer than the newest when
   // newest + interval - stamp >= stamp - newest.
+  if (!options_.settle_by_frame_interval) return false;
   const auto interval = shortest_frame_interval();
   return interval && 2 * (stamp - newest) <= *interval;
 }

@@ -119,6 +119,8 @@ class Pipeline {
   std::atomic<bool> running_{false};
   std::atomic<bool> camera_live_{false};
   std::atomic<bool> input_ended_{false};
+  std::atomic<bool> thread_done_{false};  // the pipeline thread has returned
+  bool frames_to_come_ = false;           // pipeline thread only: frames may still come (drain())
 
   // Replay time frontier: the latest recorded arrival per stream.
   std::int64_t replay_scan_time_ = 0;

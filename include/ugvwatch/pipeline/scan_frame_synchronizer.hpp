@@ -31,6 +31,11 @@ struct SyncOptions {
   std::int64_t tolerance_ns = 8'333'333;  // half a 60 Hz frame period
   std::int64_t max_wait_ns = 20'000'000;
   std::size_t max_frames = 8;
+  // Settle a scan before a frame after it has come when the next frame, a frame interval on, could
+  // not be nearer (live: saves waiting). Off on replay, where the next frame is only a read away:
+  // a camera's stamps jitter, so an interval shorter than all recent ones may follow, and a replay
+  // must not depend on how far its reader ran ahead.
+  bool settle_by_frame_interval = true;
 };
 
 struct SyncCounters {
