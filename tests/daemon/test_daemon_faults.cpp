@@ -128,10 +128,14 @@ TEST_CASE("daemon faults: reboots, dropped connections, garbage and dribbled rep
   INFO("sensor reboots: " << sensor.counters().reboots << ", connections: " << sensor.counters().connections);
   CHECK(sensor.counters().reboots >= 2);
   CHECK(sensor.counters().connections >= 3);  // the driver came back after each reboot
-  // Each reboot shows as the laser not ok in some heartbeat, and the stream is ok again after it.
+  // Each reboot shows as the laser not ok in some heartbeat, and the stream is ok again after it
+  // (the run may end during a later reboot, so the last heartbeat can be either).
   const auto states = laser_states(run);
-  CHECK(std::count_if(states.begin(), states.end(), [](SensorState s) { return s != SensorState::ok; }) >= 2);
-  CHECK(run.heartbeats.back().laser == SensorState::ok);
+  std::size_t recoveries = 0;
+  for (std::size_t i = 1; i < states.size(); ++i) {
+    if (states[i - 1] != SensorState::ok && states[i] == SensorState::ok) ++recoveries;
+  }
+  CHECK(recoveries >= 2);
   // Corrupted replies are dropped, never delivered: scans are counted as dropped, and the cycles
   // that ran are in order with increasing stamps across the reboots.
   CHECK(run.heartbeats.back().dropped_scans > 0);
