@@ -39,14 +39,15 @@ std::shared_ptr<const vision::synthesis::SpriteLibrary> sprites() {
 TEST_CASE("daemon: laser and simulated camera, paired, classified and fused into the datagrams", "[daemon][e2e][camera]") {
   testing::UdpCollector alarms;
   auto config = testing::daemon_config(1, alarms.port(), {"camera.backend=\"aravis\"", "camera.fps=30.0"});
+  // The camera renders the scene as it is at the middle of each exposure. Its sprites are made
+  // first (minutes in a sanitizer build), so that the scene's timeline starts only when all is ready.
+  const auto renderer = std::make_shared<sim::SceneFrameRenderer>(config.calibration, config.camera.width,
+                                                                  config.camera.height, sprites());
   const auto boot_ns = realtime_ns();
   sim::SimulatedSensor sensor({}, std::make_unique<sim::SceneScanSource>(kScene, kSeed, kSceneStartNs));
   sensor.start();
   config.laser.address.endpoint.port = sensor.port();
 
-  // The camera renders the scene as it is at the middle of each exposure.
-  const auto renderer = std::make_shared<sim::SceneFrameRenderer>(config.calibration, config.camera.width,
-                                                                  config.camera.height, sprites());
   auto scene = std::make_shared<sim::SceneSimulator>(kScene, kSeed);
   daemon::DaemonOptions options;
   options.camera_factory = [&](camera::CameraCallbacks callbacks) -> std::unique_ptr<camera::Camera> {
