@@ -11,6 +11,7 @@ add_executable(ugvwatch
   sim_command.cpp
   record_command.cpp
   config_options.cpp
+  output_file.cpp
   bench_command.cpp
   listen_command.cpp
   train_vision_command.cpp

@@ -1,10 +1,10 @@
 // ugvwatch calibrate-camera: camera intrinsics and distortion from checkerboard images, written as
 // the [calibration] keys of the configuration.
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <memory>
 
+#include "output_file.hpp"
 #include "subcommands.hpp"
 #include "ugvwatch/calibration/calibration_toml.hpp"
 #include "ugvwatch/calibration/camera_calibration.hpp"
@@ -83,15 +83,7 @@ int run(const Options& o) {
         std::to_string(board.inner_corners.height) + " board, RMS reprojection error " +
         std::to_string(result.rms_px) + " px.\nFor images of " + std::to_string(result.image_size.width) +
         "x" + std::to_string(result.image_size.height) + " px: camera.width and camera.height must match.";
-    std::ofstream out(o.out);
-    out << calibration::intrinsics_toml(result.intrinsics, comment);
-    out.close();
-    if (!out) {
-      std::cerr << program << ": --out " << o.out << ": cannot be written\n";
-      return 1;
-    }
-    std::printf("wrote %s\n", o.out.c_str());
-    return 0;
+    return write_out_file(program, o.out, calibration::intrinsics_toml(result.intrinsics, comment)) ? 0 : 1;
   } catch (const calibration::CalibrationError& e) {
     std::cerr << program << ": " << e.what() << "\n";
     return 1;

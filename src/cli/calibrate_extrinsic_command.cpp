@@ -3,13 +3,13 @@
 // configuration.
 #include <Eigen/Geometry>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <numbers>
 #include <opencv2/imgcodecs.hpp>
 
 #include "config_options.hpp"
+#include "output_file.hpp"
 #include "subcommands.hpp"
 #include "ugvwatch/calibration/calibration_toml.hpp"
 #include "ugvwatch/calibration/error.hpp"
@@ -108,15 +108,7 @@ int run(const Options& o) {
     const std::string comment = "Laser -> camera extrinsics written by ugvwatch calibrate-extrinsic: " +
                                 std::to_string(views.size()) + " views, RMS point-to-plane distance " +
                                 std::to_string(result.rms_mm) + " mm.";
-    std::ofstream out(o.out);
-    out << calibration::extrinsics_toml(result.extrinsics, comment);
-    out.close();
-    if (!out) {
-      std::cerr << program << ": --out " << o.out << ": cannot be written\n";
-      return 1;
-    }
-    std::printf("wrote %s\n", o.out.c_str());
-    return 0;
+    return write_out_file(program, o.out, calibration::extrinsics_toml(result.extrinsics, comment)) ? 0 : 1;
   } catch (const calibration::CalibrationError& e) {
     std::cerr << program << ": " << e.what() << "\n";
     return 1;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "ugvwatch/config/load.hpp"
+#include "ugvwatch/frame.hpp"
 #include "ugvwatch/daemon/daemon.hpp"
 #include "ugvwatch/output/datagram_parser.hpp"
 #include "ugvwatch/output/datagram_receiver.hpp"
@@ -67,6 +68,17 @@ inline config::Config daemon_config(std::uint16_t laser_port, std::uint16_t alar
   auto config = config::config_from_overrides(sets);
   if (!config) throw std::runtime_error(config.error_text());
   return std::move(config).value();
+}
+
+// A 752 x 480 camera frame of pseudo-random texture that changes with the scene time: every cluster
+// in view gives the HOG windows work, frame after frame (load tests, replay tests).
+inline void textured_frame(std::int64_t scene_ns, Frame& frame) {
+  frame.width = 752;
+  frame.height = 480;
+  frame.stride = 752;
+  frame.pixels.resize(752u * 480u);
+  for (std::size_t i = 0; i < frame.pixels.size(); ++i)
+    frame.pixels[i] = static_cast<std::uint8_t>((i * 2654435761u + static_cast<std::uint64_t>(scene_ns)) >> 13);
 }
 
 // Runs a Daemon on a thread of its own; stops it on destruction.

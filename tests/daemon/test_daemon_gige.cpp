@@ -21,6 +21,18 @@ constexpr std::uint64_t kSeed = 4;
 // Where the scene's walker crosses in front of the robot, inside the camera's view.
 constexpr std::int64_t kSceneStartNs = 30'000'000'000;
 
+// The camera's view of the scene, with its sprites made before any scene time starts.
+std::shared_ptr<const sim::SceneFrameRenderer> scene_renderer(const config::Config& config) {
+  std::shared_ptr<const vision::synthesis::SpriteLibrary> sprites;
+  try {
+    sprites = sim::load_sample_sprites(std::filesystem::path(UGVWATCH_TEST_CACHE) / "sprites");
+  } catch (const std::exception& e) {
+    FAIL(e.what());
+  }
+  return std::make_shared<const sim::SceneFrameRenderer>(config.calibration, config.camera.width,
+                                                         config.camera.height, sprites);
+}
+
 }  // namespace
 
 TEST_CASE("daemon: a GigE Vision camera on the loopback, streamed by the Aravis backend, fused with the laser",
@@ -28,14 +40,7 @@ TEST_CASE("daemon: a GigE Vision camera on the loopback, streamed by the Aravis 
   testing::UdpCollector alarms;
   auto config = testing::daemon_config(
       1, alarms.port(), {"camera.backend=\"aravis\"", "camera.id=\"127.0.0.1\"", "camera.fps=20.0"});
-  std::shared_ptr<const vision::synthesis::SpriteLibrary> sprites;
-  try {
-    sprites = sim::load_sample_sprites(std::filesystem::path(UGVWATCH_TEST_CACHE) / "sprites");
-  } catch (const std::exception& e) {
-    FAIL(e.what());
-  }
-  auto renderer = std::make_shared<const sim::SceneFrameRenderer>(config.calibration, config.camera.width,
-                                                                  config.camera.height, sprites);
+  const auto renderer = scene_renderer(config);
   sim::SimulatedSensor sensor({}, std::make_unique<sim::SceneScanSource>(kScene, kSeed, kSceneStartNs));
   const auto epoch_ns = realtime_ns();
   sensor.start();
@@ -86,14 +91,7 @@ TEST_CASE("daemon: a GigE camera that vanishes leaves the daemon laser-only, and
   auto config = testing::daemon_config(1, alarms.port(),
                                        {"camera.backend=\"aravis\"", "camera.id=\"127.0.0.1\"", "camera.fps=20.0",
                                         "alarm.heartbeat_hz=5.0", "alarm.send_empty=true"});
-  std::shared_ptr<const vision::synthesis::SpriteLibrary> sprites;
-  try {
-    sprites = sim::load_sample_sprites(std::filesystem::path(UGVWATCH_TEST_CACHE) / "sprites");
-  } catch (const std::exception& e) {
-    FAIL(e.what());
-  }
-  auto renderer = std::make_shared<const sim::SceneFrameRenderer>(config.calibration, config.camera.width,
-                                                                  config.camera.height, sprites);
+  const auto renderer = scene_renderer(config);
   sim::SimulatedSensor sensor({}, std::make_unique<sim::SceneScanSource>(kScene, kSeed, kSceneStartNs));
   const auto epoch_ns = realtime_ns();
   sensor.start();

@@ -233,15 +233,7 @@ TEST_CASE("ugvwatchd: SIGTERM in the middle of a full-speed replay with the visi
   synthesis.scene = sim::ScenarioKind::gym_moving;
   synthesis.seconds = 20;
   synthesis.camera_fps = 30;
-  // Texture for the HOG windows: every cluster in view is classified, frame after frame.
-  synthesis.render_frame = [](std::int64_t scene_ns, Frame& frame) {
-    frame.width = 752;
-    frame.height = 480;
-    frame.stride = 752;
-    frame.pixels.resize(752u * 480u);
-    for (std::size_t i = 0; i < frame.pixels.size(); ++i)
-      frame.pixels[i] = static_cast<std::uint8_t>((i * 2654435761u + static_cast<std::uint64_t>(scene_ns)) >> 13);
-  };
+  synthesis.render_frame = testing::textured_frame;
   REQUIRE(sim::synthesize_recording(dir, synthesis));
   testing::ChildProcess daemon({UGVWATCH_DAEMON_PATH, "--replay", dir.string(), "--replay-speed", "0",
                                 "--replay-passes", "1000", "--set", "camera.backend=\"aravis\"", "--set",

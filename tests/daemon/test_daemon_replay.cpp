@@ -107,14 +107,7 @@ TEST_CASE("daemon: a recording replayed pass after pass repeats every pass, came
   synthesis.scene = sim::ScenarioKind::gym_static;
   synthesis.seconds = 3;
   synthesis.camera_fps = 30;
-  synthesis.render_frame = [](std::int64_t scene_ns, Frame& frame) {
-    frame.width = 752;
-    frame.height = 480;
-    frame.stride = 752;
-    frame.pixels.resize(752u * 480u);
-    for (std::size_t i = 0; i < frame.pixels.size(); ++i)
-      frame.pixels[i] = static_cast<std::uint8_t>((i * 2654435761u + static_cast<std::uint64_t>(scene_ns)) >> 13);
-  };
+  synthesis.render_frame = testing::textured_frame;
   REQUIRE(sim::synthesize_recording(dir, synthesis));
 
   testing::UdpCollector alarms;
