@@ -67,8 +67,13 @@ class HokuyoDriver::Session {
   }
 
  private:
+  // The owner hears of every change of state and, while not ok, of every new reason, so that what
+  // it reports (the heartbeat's laser_reason) is the current one.
   void set_state(SensorState s, std::string_view reason) {
-    if (state_.exchange(s) != s && on_state_) on_state_(s, reason);
+    const bool changed = state_.exchange(s) != s;
+    if (!changed && (s == SensorState::ok || reason == last_reason_)) return;
+    last_reason_ = reason;
+    if (on_state_) on_state_(s, reason);
   }
 
   void connect() {
@@ -93,7 +98,7 @@ class HokuyoDriver::Session {
     const auto now = realtime_ns();
     if (tap_) tap_->on_connected(now, address_);
     stream_.on_connected(now, address_);
-    handshake_.emplace(options_.request, "u" + std::to_string(generation_ % 1000));
+    handshake_.emplace(options_.request, options_.steps, "u" + std::to_string(generation_ % 1000));
     spdlog::info("laser {}: connected, starting handshake", address_);
     send(handshake_->start());
     arm(reply_timer_, options_.reply_timeout, "no reply to SCIP2.0");
@@ -136,10 +141,15 @@ class HokuyoDriver::Session {
     if (!handshake_ || handshake_->streaming()) return;
     const auto step = handshake_->on_reply(reply);
     if (!step.warning.empty()) spdlog::warn("laser {}: {}", address_, step.warning);
-    if (!step.failure.empty()) return fail(step.failure);
+    if (!step.failure.empty()) {
+      if (step.configuration) backoff_ = options_.backoff_max;
+      return fail(step.failure);
+    }
     if (step.streaming) {
       reply_timer_.cancel();
-      spdlog::info("laser {}: streaming", address_);
+      const auto& r = handshake_->request();
+      spdlog::info("laser {}: streaming steps {}..{} of the {}", address_, r.start_step, r.end_step,
+                   handshake_->parameters() ? handshake_->parameters()->model : std::string("sensor"));
       watch_for_scans();
       return;
     }
@@ -257,6 +267,7 @@ class HokuyoDriver::Session {
 
   ScanStream stream_;
   std::optional<ScipHandshake> handshake_;
+  std::string last_reason_;
   std::array<char, 16384> buffer_{};
   std::deque<std::string> outbox_;
   bool connected_ = false;

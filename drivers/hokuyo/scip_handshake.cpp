@@ -6,8 +6,22 @@
 
 namespace ugvwatch::hokuyo {
 
-ScipHandshake::ScipHandshake(StreamRequest request, std::string tag)
-    : request_(request), tag_(std::move(tag)) {}
+ScipHandshake::ScipHandshake(StreamRequest request, StepRange steps, std::string tag)
+    : request_(request), steps_(steps), tag_(std::move(tag)) {}
+
+std::string ScipHandshake::resolve_steps(const SensorParameters& sensor) {
+  const int first = steps_.first.value_or(sensor.first_step);
+  const int last = steps_.last.value_or(sensor.last_step);
+  if (first < sensor.first_step || last > sensor.last_step || first > last) {
+    return "steps " + std::to_string(first) + ".." + std::to_string(last) + " requested, but the sensor (" +
+           sensor.model + ") measures steps " + std::to_string(sensor.first_step) + ".." +
+           std::to_string(sensor.last_step) + " (PP: AMIN " + std::to_string(sensor.first_step) + ", AMAX " +
+           std::to_string(sensor.last_step) + "); set first_step/last_step within it, or leave them unset";
+  }
+  request_.start_step = first;
+  request_.end_step = last;
+  return {};
+}
 
 std::string ScipHandshake::command_for(Stage stage) const {
   switch (stage) {
@@ -62,10 +76,22 @@ ScipHandshake::Step ScipHandshake::on_reply(const ScipResponse& reply) {
       if (status != "00") return refuse("VV");
       step.send = issue(Stage::parameters);
       break;
-    case Stage::parameters:
+    case Stage::parameters: {
       if (status != "00") return refuse("PP");
+      auto parsed = parse_parameters(reply);
+      if (!parsed.parameters) {
+        step.failure = "PP reply unreadable: " + parsed.error;
+        return step;
+      }
+      parameters_ = parsed.parameters;
+      if (auto problem = resolve_steps(*parameters_); !problem.empty()) {
+        step.failure = std::move(problem);
+        step.configuration = true;
+        return step;
+      }
       step.send = issue(Stage::state);
       break;
+    }
     case Stage::state:
       if (status != "00") step.warning = "II refused with status " + status;
       step.send = issue(Stage::tm_enter);

@@ -1,4 +1,5 @@
 // ugvwatch scip-dump: one JSON line per complete, checksum-valid scan (CONTRACTS §3).
+#include <optional>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -22,8 +23,8 @@ struct Options {
   double speed = 0;
   std::int64_t count = 0;
   bool intensities = false;
-  int start = 0;
-  int end = 1080;
+  std::optional<int> start;  // unset: the sensor's first step (PP's AMIN)
+  std::optional<int> end;    // unset: its last step (AMAX)
   double silence_limit_s = 10.0;
 };
 
@@ -78,8 +79,8 @@ int run(const Options& o) {
     return 2;
   }
   options.request.intensities = o.intensities;
-  options.request.start_step = o.start;
-  options.request.end_step = o.end;
+  options.steps.first = o.start;
+  options.steps.last = o.end;
 
   // The driver thread only copies into a free slot; printing (which may block on a slow pipe)
   // happens here, so a slow reader never stalls the sensor connection.
@@ -145,8 +146,10 @@ Runner add_scip_dump(CLI::App& app) {
   sub->add_option("--count", options->count, "exit 0 after N scans (0: until interrupted)")
       ->check(CLI::NonNegativeNumber);
   sub->add_flag("--intensities", options->intensities, "stream ranges and intensities (ME)");
-  sub->add_option("--start", options->start, "first step")->check(CLI::Range(0, 1080))->capture_default_str();
-  sub->add_option("--end", options->end, "last step")->check(CLI::Range(0, 1080))->capture_default_str();
+  sub->add_option("--start", options->start, "first step (default: the sensor's first, AMIN of its PP reply)")
+      ->check(CLI::Range(0, 9999));
+  sub->add_option("--end", options->end, "last step (default: the sensor's last, AMAX of its PP reply)")
+      ->check(CLI::Range(0, 9999));
   sub->add_option("--silence-limit", options->silence_limit_s, "exit 1 after this many seconds without a scan")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -155,8 +158,9 @@ Runner add_scip_dump(CLI::App& app) {
       std::cerr << "ugvwatch: scip-dump: --laser or --recording is required\n";
       return 2;
     }
-    if (options->end < options->start) {
-      std::cerr << "ugvwatch scip-dump: --end " << options->end << " is before --start " << options->start << "\n";
+    if (options->start && options->end && *options->end < *options->start) {
+      std::cerr << "ugvwatch scip-dump: --end " << *options->end << " is before --start " << *options->start
+                << "\n";
       return 2;
     }
     return run(*options);

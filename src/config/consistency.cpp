@@ -52,11 +52,11 @@ void check_consistency(const Config& c, const KeyLocations& located, ErrorList& 
                 {"laser.reconnect_backoff_max_ms", n(laser.reconnect_backoff_max_ms) +
                                                        " is less than laser.reconnect_backoff_min_ms (" +
                                                        n(laser.reconnect_backoff_min_ms) + ")"}});
-  if (laser.first_step > laser.last_step)
+  if (laser.first_step && laser.last_step && *laser.first_step > *laser.last_step)
     report.add({{"laser.first_step",
-                 n(laser.first_step) + " is greater than laser.last_step (" + n(laser.last_step) + ")"},
+                 n(*laser.first_step) + " is greater than laser.last_step (" + n(*laser.last_step) + ")"},
                 {"laser.last_step",
-                 n(laser.last_step) + " is less than laser.first_step (" + n(laser.first_step) + ")"}});
+                 n(*laser.last_step) + " is less than laser.first_step (" + n(*laser.first_step) + ")"}});
 
   if (c.camera.backend == CameraBackend::replay && c.replay.directory.empty())
     report.add({{"camera.backend", "\"replay\" needs replay.directory (the recording to play)"},

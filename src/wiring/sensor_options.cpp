@@ -7,8 +7,8 @@ hokuyo::HokuyoDriverOptions laser_driver_options(const config::Config& config) {
   hokuyo::HokuyoDriverOptions o;
   o.host = laser.address.endpoint.host;
   o.port = laser.address.endpoint.port;
-  o.request.start_step = laser.first_step;
-  o.request.end_step = laser.last_step;
+  o.steps.first = laser.first_step;
+  o.steps.last = laser.last_step;
   o.request.cluster = laser.cluster;
   o.request.skip_scans = laser.skip_scans;
   o.request.intensities = laser.intensities;

@@ -4,7 +4,10 @@
 
 #include <chrono>
 #include <memory>
+#include <mutex>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "support/pattern_source.hpp"
 #include "support/scan_collector.hpp"
@@ -95,8 +98,8 @@ TEST_CASE("intensities are decoded from ME", "[hokuyo][socket]") {
 
 TEST_CASE("partial window, clustered request", "[hokuyo][socket]") {
   hokuyo::HokuyoDriverOptions options;
-  options.request.start_step = 100;
-  options.request.end_step = 199;
+  options.steps.first = 100;
+  options.steps.last = 199;
   options.request.cluster = 1;
   Rig rig({}, options);
   rig.driver->start();
@@ -104,6 +107,84 @@ TEST_CASE("partial window, clustered request", "[hokuyo][socket]") {
   const auto scans = rig.collected.scans();
   CHECK(scans[0].ranges_mm.size() == 100);
   CHECK(scans[0].geometry.first_step == 100);
+}
+
+namespace {
+// A 1024-step Hokuyo of 0.35 deg: PP says AMIN 128, AMAX 895, 7.5 Hz.
+sim::SimulatedSensorOptions urg_1024() {
+  sim::SimulatedSensorOptions o;
+  o.sensor.model = "URG-1024-TEST";
+  o.sensor.angular_resolution = 1024;
+  o.sensor.first_step = 128;
+  o.sensor.last_step = 895;
+  o.sensor.front_step = 512;
+  o.sensor.rpm = 450;
+  return o;
+}
+}  // namespace
+
+TEST_CASE("steps left unset are the sensor's own: AMIN..AMAX of its PP reply", "[hokuyo][socket]") {
+  Rig rig(urg_1024());
+  rig.driver->start();
+  REQUIRE(rig.collected.wait_for(4, 5s));
+  const auto scans = rig.collected.scans();
+  for (const auto& scan : scans) {
+    CHECK(scan.ranges_mm.size() == 768);
+    CHECK(scan.geometry.first_step == 128);
+    CHECK(scan.geometry.angle_increment_rad == Approx(2 * M_PI / 1024));
+    CHECK(scan.geometry.scan_period_ns == 60'000'000'000LL / 450);
+  }
+  // Step 512 (value 384) looks straight ahead; the first value at -135 deg.
+  CHECK(scans[0].geometry.bearing_rad(384) == Approx(0.0).margin(1e-12));
+  CHECK(scans[0].geometry.bearing_rad(0) == Approx(-135.0 * M_PI / 180.0));
+  for (std::size_t i = 1; i < scans.size(); ++i) {
+    const auto gap = scans[i].device_ms - scans[i - 1].device_ms;
+    CHECK(gap >= 133);
+    CHECK(gap <= 134);
+  }
+  CHECK(rig.driver->counters().dropped_scans == 0);
+}
+
+TEST_CASE("steps outside the sensor's PP range: down with a reason naming PP, no stream command", "[hokuyo][socket][fault]") {
+  auto sensor_options = urg_1024();
+  hokuyo::HokuyoDriverOptions options;
+  options.steps.first = 0;
+  options.steps.last = 1080;
+  auto sensor = std::make_unique<sim::SimulatedSensor>(sensor_options, std::make_unique<testing::PatternSource>());
+  sensor->start();
+  options.host = "127.0.0.1";
+  options.port = sensor->port();
+  options.backoff_min = 20ms;
+  options.backoff_max = 2000ms;
+  std::mutex mutex;
+  std::vector<std::string> reasons;
+  std::size_t scans = 0;
+  hokuyo::HokuyoDriver driver(
+      options, [&](const Scan&) { ++scans; },
+      [&](SensorState st, std::string_view reason) {
+        std::lock_guard lock(mutex);
+        if (st == SensorState::down) reasons.emplace_back(reason);
+      });
+  driver.start();
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (std::chrono::steady_clock::now() < deadline) {
+    {
+      std::lock_guard lock(mutex);
+      if (!reasons.empty() && reasons.back().find("AMIN") != std::string::npos) break;
+    }
+    std::this_thread::sleep_for(10ms);
+  }
+  std::this_thread::sleep_for(500ms);
+  driver.stop();
+  sensor->stop();
+  std::lock_guard lock(mutex);
+  REQUIRE_FALSE(reasons.empty());
+  const auto pp = std::find_if(reasons.begin(), reasons.end(),
+                               [](const std::string& r) { return r.find("AMIN 128, AMAX 895") != std::string::npos; });
+  REQUIRE(pp != reasons.end());
+  CHECK_THAT(*pp, Catch::Contains("steps 0..1080 requested"));
+  CHECK(scans == 0);
+  CHECK(driver.counters().connections == 1);  // a request the sensor cannot serve is retried at the slowest back-off
 }
 
 TEST_CASE("corrupt checksums are dropped, never delivered", "[hokuyo][socket][fault]") {

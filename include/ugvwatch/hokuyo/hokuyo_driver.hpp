@@ -22,7 +22,8 @@ namespace ugvwatch::hokuyo {
 struct HokuyoDriverOptions {
   std::string host = "192.168.0.10";
   std::uint16_t port = 10940;
-  StreamRequest request;
+  StreamRequest request;  // its start/end steps come from `steps`, resolved against the sensor's PP
+  StepRange steps;        // unset ends: the sensor's AMIN / AMAX
   std::chrono::milliseconds connect_timeout{2000};
   std::chrono::milliseconds reply_timeout{1000};   // per handshake command
   std::chrono::milliseconds stale_after{500};      // no scan for this long: state "stale"

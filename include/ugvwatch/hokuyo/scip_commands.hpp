@@ -2,10 +2,18 @@
 // tag, which the sensor echoes, so that replies are matched to this connection's own requests.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 
 namespace ugvwatch::hokuyo {
+
+// The steps a client asks for; an unset end is the sensor's own (AMIN or AMAX of its PP reply).
+struct StepRange {
+  std::optional<int> first;
+  std::optional<int> last;
+  friend bool operator==(const StepRange&, const StepRange&) = default;
+};
 
 struct StreamRequest {
   int start_step = 0;
