@@ -1,6 +1,8 @@
 // ugvwatch sim: a simulated UTM-30LX-EW on TCP (SCIP 2.0), serving a scene or a recording, and
 // optionally a GigE Vision camera that shows the same scene.
+#include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
@@ -13,7 +15,10 @@
 #include "subcommands.hpp"
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/common/logging.hpp"
+#include "ugvwatch/evaluation/real_scans.hpp"
 #include "ugvwatch/sim/recording_scan_source.hpp"
+#include "ugvwatch/sim/scan_list_source.hpp"
+#include "ugvwatch/sim/sensor_profile.hpp"
 #include "ugvwatch/sim/fake_gige_camera.hpp"
 #include "ugvwatch/sim/recording_synthesizer.hpp"
 #include "ugvwatch/sim/scene_camera.hpp"
@@ -32,6 +37,8 @@ struct Options {
   double seconds = 0;
   std::string write_recording;
   std::string recording;
+  std::string real_scans;
+  std::vector<std::string> pp;  // KEY=VALUE overrides of the presented sensor's PP reply
   bool loop = false;
   bool camera = false;
   std::string camera_interface = "127.0.0.1";
@@ -63,6 +70,92 @@ std::shared_ptr<const sim::SceneFrameRenderer> make_renderer(const Options& o) {
   }
 }
 
+// The UTM-30LX-EW with the PP fields of --pp replaced, e.g. ARES=1024,AMIN=128,AMAX=895,AFRT=512,SCAN=450.
+std::optional<hokuyo::SensorParameters> presented_sensor(const Options& o) {
+  auto sensor = sim::utm30lx_ew_parameters();
+  for (const auto& item : o.pp) {
+    const auto eq = item.find('=');
+    const std::string key = item.substr(0, eq);
+    const std::string value = eq == std::string::npos ? std::string() : item.substr(eq + 1);
+    if (key == "MODL") {
+      sensor.model = value;
+      continue;
+    }
+    long number = 0;
+    const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), number);
+    if (eq == std::string::npos || value.empty() || ec != std::errc() || end != value.data() + value.size() ||
+        number < 0 || number > 1'000'000) {
+      std::cerr << "ugvwatch sim: --pp: '" << item << "' is not KEY=NUMBER\n";
+      return std::nullopt;
+    }
+    const auto n = static_cast<int>(number);
+    if (key == "DMIN") sensor.min_range_mm = static_cast<std::uint32_t>(n);
+    else if (key == "DMAX") sensor.max_range_mm = static_cast<std::uint32_t>(n);
+    else if (key == "ARES") sensor.angular_resolution = n;
+    else if (key == "AMIN") sensor.first_step = n;
+    else if (key == "AMAX") sensor.last_step = n;
+    else if (key == "AFRT") sensor.front_step = n;
+    else if (key == "SCAN") sensor.rpm = n;
+    else {
+      std::cerr << "ugvwatch sim: --pp: unknown field '" << key << "' (MODL, DMIN, DMAX, ARES, AMIN, AMAX, AFRT, SCAN)\n";
+      return std::nullopt;
+    }
+  }
+  try {
+    sim::validate(sensor);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "ugvwatch sim: --pp: " << e.what() << "\n";
+    return std::nullopt;
+  }
+  return sensor;
+}
+
+// Real scans of a JSON-lines file (docs/evaluation.md, "Real scans") and the sensor that measured
+// them: its geometry from the file, its rate from the median interval of the time stamps.
+struct RealScanSession {
+  std::shared_ptr<sim::ScanListSource> source;
+  hokuyo::SensorParameters sensor;
+  std::size_t scans = 0;
+};
+
+std::optional<RealScanSession> open_real_scans(const Options& o) {
+  const auto file = evaluation::read_real_scans(o.real_scans);
+  for (const auto& e : file.errors) std::cerr << "ugvwatch sim: --real-scans: skipped " << e << "\n";
+  if (file.scans.size() < 2) {
+    std::cerr << "ugvwatch sim: --real-scans: " << o.real_scans << ": fewer than two scans\n";
+    return std::nullopt;
+  }
+  std::vector<double> intervals;
+  for (std::size_t i = 1; i < file.scans.size(); ++i) intervals.push_back(file.scans[i].t_s - file.scans[i - 1].t_s);
+  std::nth_element(intervals.begin(), intervals.begin() + static_cast<std::ptrdiff_t>(intervals.size() / 2),
+                   intervals.end());
+  const double interval = intervals[intervals.size() / 2];
+  const auto& first = file.scans.front().scan;
+  auto sensor = sim::parameters_for_scans(first.geometry, first.ranges_mm.size(), interval > 0 ? 1.0 / interval : 0.0,
+                                          "real-scans");
+  if (!sensor) {
+    std::cerr << "ugvwatch sim: --real-scans: " << o.real_scans
+              << ": no Hokuyo step geometry fits its angles (increment not 2 pi / n, or a median interval of "
+              << interval << " s)\n";
+    return std::nullopt;
+  }
+  std::vector<Scan> scans;
+  scans.reserve(file.scans.size());
+  for (const auto& s : file.scans) {
+    if (s.scan.ranges_mm.size() != first.ranges_mm.size()) {
+      std::cerr << "ugvwatch sim: --real-scans: " << o.real_scans << ":" << s.line << ": " << s.scan.ranges_mm.size()
+                << " ranges where the first scan has " << first.ranges_mm.size() << "\n";
+      return std::nullopt;
+    }
+    scans.push_back(s.scan);
+  }
+  RealScanSession session;
+  session.scans = scans.size();
+  session.source = std::make_shared<sim::ScanListSource>(std::move(scans), sensor->first_step, o.loop);
+  session.sensor = *sensor;
+  return session;
+}
+
 int run(const Options& o) {
   const auto kind = sim::scenario_from_string(o.scene);
   if (!kind) {
@@ -75,13 +168,36 @@ int run(const Options& o) {
                  "--write-recording (use --camera-fps to record frames)\n";
     return 2;
   }
+  if (!o.real_scans.empty() && (!o.recording.empty() || o.camera || o.camera_fps > 0 || !o.pp.empty())) {
+    std::cerr << "ugvwatch sim: --real-scans serves the file's own scans and sensor geometry: it cannot go "
+                 "with --recording, --camera, --camera-fps or --pp\n";
+    return 2;
+  }
+  auto sensor = presented_sensor(o);
+  if (!sensor) return 2;
+  std::optional<RealScanSession> real;
+  if (!o.real_scans.empty()) {
+    real = open_real_scans(o);
+    if (!real) return 1;
+    sensor = real->sensor;
+  }
   if (!o.write_recording.empty()) {
     // No sensor at all: the session a live driver would have recorded, written at full speed.
     sim::SynthesisOptions synthesis;
     synthesis.scene = *kind;
     synthesis.seed = o.seed;
-    synthesis.seconds = o.seconds > 0 ? o.seconds : 60.0;
     synthesis.start_ns = realtime_ns();
+    synthesis.sensor = *sensor;
+    if (real) {
+      synthesis.source = real->source;
+      synthesis.source_description = "real scans " + std::filesystem::path(o.real_scans).filename().string();
+      // The whole file unless --seconds asks for less.
+      synthesis.seconds = o.seconds > 0 ? o.seconds
+                                        : static_cast<double>(real->scans + 1) *
+                                              static_cast<double>(sim::scan_period_ns(*sensor)) / 1e9;
+    } else {
+      synthesis.seconds = o.seconds > 0 ? o.seconds : 60.0;
+    }
     std::shared_ptr<const sim::SceneFrameRenderer> renderer;
     std::shared_ptr<sim::SceneSimulator> camera_scene;
     if (o.camera_fps > 0) {
@@ -100,7 +216,7 @@ int run(const Options& o) {
     }
     std::cout << "sim: wrote " << written.value().scans << " scans";
     if (written.value().frames > 0) std::cout << " and " << written.value().frames << " camera frames";
-    std::cout << " of scene " << o.scene << " to " << o.write_recording << std::endl;
+    std::cout << (real ? " of " + o.real_scans : " of scene " + o.scene) << " to " << o.write_recording << std::endl;
     return 0;
   }
   sim::SimulatedSensorOptions options;
@@ -109,9 +225,12 @@ int run(const Options& o) {
   options.clock = o.clock;
   options.faults = o.faults;
   options.seed = o.seed;
+  options.sensor = *sensor;
   std::unique_ptr<sim::ScanSource> source;
-  if (o.recording.empty()) {
-    source = std::make_unique<sim::SceneScanSource>(*kind, o.seed);
+  if (real) {
+    source = std::make_unique<sim::ScanListSource>(*real->source);
+  } else if (o.recording.empty()) {
+    source = std::make_unique<sim::SceneScanSource>(*kind, o.seed, *sensor);
   } else {
     auto opened = sim::RecordingScanSource::open(o.recording, o.loop);
     if (!opened) {
@@ -120,7 +239,7 @@ int run(const Options& o) {
     }
     source = std::move(opened).value();
   }
-  sim::SimulatedSensor sensor(options, std::move(source));
+  sim::SimulatedSensor simulated(options, std::move(source));
   std::shared_ptr<const sim::SceneFrameRenderer> renderer;
   if (o.camera) {
     renderer = make_renderer(o);  // before the sensor starts: building the sprites takes seconds
@@ -128,7 +247,7 @@ int run(const Options& o) {
   }
   const auto epoch_ns = realtime_ns();
   try {
-    sensor.start();
+    simulated.start();
   } catch (const std::exception& e) {
     std::cerr << "ugvwatch sim: cannot listen on " << o.bind << ":" << o.port << ": " << e.what() << "\n";
     return 1;
@@ -147,21 +266,24 @@ int run(const Options& o) {
   }
   install_interrupt_handlers();
   // Scripts read the port (which may have been chosen by the system) from this line.
-  std::cout << "sim: UTM-30LX-EW on tcp://" << o.bind << ":" << sensor.port()
-            << (o.recording.empty() ? " scene " + o.scene + " seed " + std::to_string(o.seed)
-                                    : " recording " + o.recording)
+  std::cout << "sim: " << options.sensor.model << " on tcp://" << o.bind << ":" << simulated.port()
+            << (real                   ? " real scans " + o.real_scans
+                : o.recording.empty() ? " scene " + o.scene + " seed " + std::to_string(o.seed)
+                                      : " recording " + o.recording)
+            << " (steps " << options.sensor.first_step << ".." << options.sensor.last_step << " of "
+            << options.sensor.angular_resolution << ", " << 60.0 / options.sensor.rpm * 1000.0 << " ms a scan)"
             << std::endl;
   const auto start = std::chrono::steady_clock::now();
   while (!interrupted()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     if (o.seconds > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(o.seconds)) break;
   }
-  sensor.stop();
+  simulated.stop();
   if (camera) {
     std::cout << "sim: camera rendered " << camera->frames_rendered() << " frames" << std::endl;
     camera.reset();
   }
-  const auto c = sensor.counters();
+  const auto c = simulated.counters();
   std::cout << "sim: " << c.scans_sent << " scans sent, " << c.connections << " connections, " << c.corrupted_scans
             << " corrupted on purpose, " << c.reboots << " reboots" << std::endl;
   return 0;
@@ -181,7 +303,15 @@ Runner add_sim(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--recording", o->recording, "serve the scans of this recording instead of a scene")
       ->check(CLI::ExistingDirectory);
-  sub->add_flag("--loop", o->loop, "with --recording: start again at its end");
+  sub->add_option("--real-scans", o->real_scans,
+                  "serve (or with --write-recording, record) the scans of a JSON-lines file of real scans "
+                  "(.jsonl or .jsonl.gz), as the sensor that measured them: PP and rate from the file")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--pp", o->pp,
+                  "present another Hokuyo: PP fields replaced, comma-separated KEY=VALUE of MODL, DMIN, DMAX, "
+                  "ARES, AMIN, AMAX, AFRT, SCAN (e.g. ARES=1024,AMIN=128,AMAX=895,AFRT=512,SCAN=450)")
+      ->delimiter(',');
+  sub->add_flag("--loop", o->loop, "with --recording or --real-scans: start again at its end");
   sub->add_option("--write-recording", o->write_recording,
                   "write a recording of --seconds (default 60) of the scene instead of serving it")
       ->check(CLI::NonexistentPath);

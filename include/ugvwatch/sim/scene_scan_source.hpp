@@ -1,10 +1,11 @@
 // Serves the scans of a simulated scene to the simulated sensor: scan k is the scene at
-// start + k × 25 ms (start: where in the scene's timeline the sensor boots).
+// start + k × the scan period (start: where in the scene's timeline the sensor boots).
 #pragma once
 
 #include <cstdint>
 #include <memory>
 
+#include "ugvwatch/hokuyo/sensor_info.hpp"
 #include "ugvwatch/sim/scene_simulator.hpp"
 #include "ugvwatch/sim/simulated_sensor.hpp"
 
@@ -15,6 +16,9 @@ class SceneScanSource final : public ScanSource {
   SceneScanSource(ScenarioKind kind, std::uint64_t seed, std::int64_t start_ns = 0)
       : simulator_(kind, seed), start_ns_(start_ns) {}
   explicit SceneScanSource(SceneSimulator simulator) : simulator_(std::move(simulator)) {}
+  // The scene seen by another scanner: its steps, resolution, range and scan period.
+  SceneScanSource(ScenarioKind kind, std::uint64_t seed, const hokuyo::SensorParameters& sensor,
+                  std::int64_t start_ns = 0);
 
   bool fill(std::uint64_t scan_index, std::span<std::uint32_t> ranges_mm,
             std::span<std::uint32_t> intensities) override;

@@ -1,5 +1,6 @@
-// A simulated Hokuyo UTM-30LX-EW on TCP: the same commands and replies as the sensor, 40 Hz
-// pacing from its own clock, a device clock with offset and drift, and injectable faults.
+// A simulated Hokuyo on TCP: the same commands and replies as the sensor, paced from its own clock
+// (40 Hz for the UTM-30LX-EW it presents by default; any PP geometry and motor speed can be
+// presented, see sensor_profile.hpp), a device clock with offset and drift, and injectable faults.
 // Scans come from a ScanSource (a scene, a recording, or a test pattern).
 #pragma once
 
@@ -10,9 +11,12 @@
 #include <span>
 #include <string>
 
+#include "ugvwatch/sim/sensor_profile.hpp"
+
 namespace ugvwatch::sim {
 
-// Fills the ranges (mm, SCIP codes kept) and intensities of the full scan (steps 0..1080) whose
+// Fills the ranges (mm, SCIP codes kept) and intensities of the full scan (index = step, steps
+// 0..AMAX of the presented sensor; 0..1080 for the UTM-30LX-EW) whose
 // scan starts at `scan_index` (0, 1, 2, ... counting from the simulated sensor's boot).
 // Returns false when the source is exhausted (a recording that ended): the sensor then stalls.
 class ScanSource {
@@ -43,6 +47,7 @@ struct SensorClockModel {
 struct SimulatedSensorOptions {
   std::string bind_address = "127.0.0.1";
   std::uint16_t port = 0;  // 0: any free port; see SimulatedSensor::port()
+  hokuyo::SensorParameters sensor = utm30lx_ew_parameters();  // what PP reports, and the pacing
   SensorClockModel clock;
   SensorFaults faults;
   std::uint64_t seed = 1;
@@ -75,8 +80,7 @@ class SimulatedSensor {
   // The device time (raw 24-bit ms) that scan `index` carries; for tests.
   [[nodiscard]] std::uint32_t device_ms_of_scan(std::uint64_t index) const;
 
-  static constexpr int kSteps = 1081;
-  static constexpr std::int64_t kScanPeriodNs = 25'000'000;
+  [[nodiscard]] std::int64_t scan_period_ns() const;
 
  private:
   class Impl;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "ugvwatch/sim/scan_list_source.hpp"
+
 namespace ugvwatch::sim {
 
 replay::Result<std::unique_ptr<RecordingScanSource>> RecordingScanSource::open(const std::filesystem::path& dir,
@@ -24,13 +26,7 @@ bool RecordingScanSource::fill(std::uint64_t /*scan_index*/, std::span<std::uint
     scan = replay_.next_scan();
   }
   if (scan == nullptr) return false;
-  std::fill(ranges_mm.begin(), ranges_mm.end(), 1u);
-  std::fill(intensities.begin(), intensities.end(), 0u);
-  const auto first = static_cast<std::size_t>(std::max(0, scan->geometry.first_step));
-  for (std::size_t i = 0; i < scan->ranges_mm.size() && first + i < ranges_mm.size(); ++i) {
-    ranges_mm[first + i] = scan->ranges_mm[i];
-    if (i < scan->intensities.size()) intensities[first + i] = scan->intensities[i];
-  }
+  place_scan(*scan, static_cast<std::size_t>(std::max(0, scan->geometry.first_step)), ranges_mm, intensities);
   ++served_;
   return true;
 }

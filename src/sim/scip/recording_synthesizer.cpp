@@ -1,12 +1,14 @@
 #include "ugvwatch/sim/recording_synthesizer.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <span>
 #include <string_view>
 #include <utility>
 #include <vector>
 
 #include "ugvwatch/replay/recording_writer.hpp"
+#include "ugvwatch/sim/scene_scan_source.hpp"
 #include "ugvwatch/sim/scene_simulator.hpp"
 #include "ugvwatch/sim/scip_replies.hpp"
 
@@ -24,8 +26,15 @@ replay::Result<SynthesisCounts> synthesize_recording(const std::filesystem::path
   replay::Manifest manifest;
   manifest.node = options.node;
   manifest.created_ns = options.start_ns;
-  manifest.sources["laser"] = std::string("simulated UTM-30LX-EW, scene ") + std::string(to_string(options.scene)) +
-                              ", seed " + std::to_string(options.seed);
+  try {
+    validate(options.sensor);
+  } catch (const std::invalid_argument& e) {
+    return replay::Error{e.what()};
+  }
+  manifest.sources["laser"] = !options.source_description.empty()
+                                  ? options.source_description
+                                  : "simulated " + options.sensor.model + ", scene " +
+                                        std::string(to_string(options.scene)) + ", seed " + std::to_string(options.seed);
   replay::RecordingOptions recording_options;
   recording_options.camera = static_cast<bool>(options.render_frame);
   if (recording_options.camera) {
@@ -56,17 +65,16 @@ replay::Result<SynthesisCounts> synthesize_recording(const std::filesystem::path
   const auto device_ms = [&](std::int64_t host_ns) {
     return static_cast<std::uint32_t>(((host_ns - options.start_ns) / 1'000'000) & 0xFFFFFF);
   };
-  const std::vector<std::pair<std::string, std::string>> version = {
-      {"VEND", "Hokuyo Automatic Co.,Ltd."}, {"PROD", "SOKUIKI Sensor UTM-30LX-EW"}, {"PROT", "SCIP 2.0"}};
-  const std::vector<std::pair<std::string, std::string>> parameters = {
-      {"MODL", "UTM-30LX-EW"}, {"DMIN", "23"},  {"DMAX", "60000"}, {"ARES", "1440"},
-      {"AMIN", "0"},           {"AMAX", "1080"}, {"AFRT", "540"},  {"SCAN", "2400"}};
+  const auto& sensor = options.sensor;
+  char stream_body[32];
+  std::snprintf(stream_body, sizeof stream_body, "MD%04d%04d01000", sensor.first_step, sensor.last_step);
+  const std::string stream_echo = std::string(stream_body) + ";u1";
 
   event(replay::LaserEventType::connected, "simulated:10940");
   exchange("SCIP2.0\n", "SCIP2.0\n0\n\n");
   exchange("QT;u1\n", status_reply("QT;u1", "00"));
-  exchange("VV;u1\n", info_reply("VV;u1", version));
-  exchange("PP;u1\n", info_reply("PP;u1", parameters));
+  exchange("VV;u1\n", info_reply("VV;u1", version_fields(sensor)));
+  exchange("PP;u1\n", info_reply("PP;u1", parameter_fields(sensor)));
   exchange("TM0;u1\n", status_reply("TM0;u1", "00"));
   for (int i = 0; i < 10; ++i) {
     event(replay::LaserEventType::sent, "TM1;u1\n");
@@ -77,34 +85,45 @@ replay::Result<SynthesisCounts> synthesize_recording(const std::filesystem::path
   }
   exchange("TM2;u1\n", status_reply("TM2;u1", "00"));
   exchange("BM;u1\n", status_reply("BM;u1", "00"));
-  exchange("MD0000108001000;u1\n", status_reply("MD0000108001000;u1", "00"));
+  exchange(stream_echo + "\n", status_reply(stream_echo, "00"));
 
-  SceneSimulator simulator(options.scene, options.seed);
-  const auto period = simulator.geometry().scan_period_ns;
+  const auto period = scan_period_ns(sensor);
+  std::vector<std::uint32_t> ranges(step_count(sensor));
+  std::vector<std::uint32_t> intensities(step_count(sensor));
+  const auto first = static_cast<std::size_t>(sensor.first_step);
+  const auto values = static_cast<std::size_t>(sensor.last_step - sensor.first_step + 1);
   const auto scans = static_cast<std::uint64_t>(std::floor(options.seconds * 1e9 / static_cast<double>(period)));
   // Scans start on the next device period boundary; each reply arrives when its scan is complete.
   const auto first_start = options.start_ns + ((t - options.start_ns) / period + 1) * period;
+  // A scene's time runs from the session start, as the camera frames' do.
+  const std::shared_ptr<ScanSource> source =
+      options.source ? options.source
+                     : std::make_shared<SceneScanSource>(options.scene, options.seed, sensor,
+                                                         first_start - options.start_ns);
   std::string reply;
+  std::uint64_t written = 0;
   for (std::uint64_t k = 0; k < scans && status.ok(); ++k) {
     const auto start = first_start + static_cast<std::int64_t>(k) * period;
-    const auto simulated = simulator.scan_at(start - options.start_ns);
+    if (!source->fill(k, ranges, intensities)) break;
     reply.clear();
-    append_scan_reply(reply, "MD0000108001000;u1", "99", device_ms(start), simulated.scan.ranges_mm,
-                      simulated.scan.intensities, {3, false});
+    append_scan_reply(reply, stream_echo, "99", device_ms(start),
+                      std::span<const std::uint32_t>(ranges).subspan(first, values),
+                      std::span<const std::uint32_t>(intensities).subspan(first, values), {3, false});
     t = start + period + 300'000;
     event(replay::LaserEventType::received, reply);
+    ++written;
   }
   exchange("QT;u1\n", status_reply("QT;u1", "00"));
   event(replay::LaserEventType::disconnected, "driver stopped");
   if (!status.ok()) return status.error();
 
-  SynthesisCounts counts{scans, 0};
+  SynthesisCounts counts{written, 0};
   if (options.render_frame) {
     // Frames over the same span as the scans, each complete (and stamped received) a fixed
     // exposure-plus-transfer delay after the middle of its exposure, as a GigE camera delivers them.
     constexpr std::int64_t kExposureToReceivedNs = 8'000'000;
     const auto frame_period = static_cast<std::int64_t>(std::llround(1e9 / options.camera_fps));
-    const auto end = first_start + static_cast<std::int64_t>(scans) * period;
+    const auto end = first_start + static_cast<std::int64_t>(written) * period;
     Frame frame;
     for (std::int64_t exposure = first_start; exposure < end && status.ok(); exposure += frame_period) {
       frame.seq = counts.frames;

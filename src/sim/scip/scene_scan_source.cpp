@@ -2,7 +2,23 @@
 
 #include <algorithm>
 
+#include "ugvwatch/sim/scenarios.hpp"
+
 namespace ugvwatch::sim {
+
+namespace {
+Scene scene_for(ScenarioKind kind, std::uint64_t seed, const hokuyo::SensorParameters& sensor) {
+  Scene scene = make_scenario(kind, seed);
+  scene.sensor.geometry = sensor.geometry(sensor.first_step);
+  scene.sensor.beam_count = static_cast<std::size_t>(sensor.last_step - sensor.first_step + 1);
+  scene.sensor.reference_reach_m = std::min(scene.sensor.reference_reach_m, sensor.max_range_mm / 1000.0);
+  return scene;
+}
+}  // namespace
+
+SceneScanSource::SceneScanSource(ScenarioKind kind, std::uint64_t seed, const hokuyo::SensorParameters& sensor,
+                                 std::int64_t start_ns)
+    : simulator_(scene_for(kind, seed, sensor), seed), start_ns_(start_ns) {}
 
 bool SceneScanSource::fill(std::uint64_t scan_index, std::span<std::uint32_t> ranges_mm,
                            std::span<std::uint32_t> intensities) {

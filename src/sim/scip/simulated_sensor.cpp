@@ -31,19 +31,6 @@ namespace {
 
 constexpr std::uint32_t kWrapMask = 0xFFFFFFu;
 
-const std::vector<std::pair<std::string, std::string>> kVersion = {
-    {"VEND", "Hokuyo Automatic Co.,Ltd."},
-    {"PROD", "SOKUIKI Sensor UTM-30LX-EW"},
-    {"FIRM", "1.1.5 (simulated)"},
-    {"PROT", "SCIP 2.0"},
-    {"SERI", "H0000001"},
-};
-
-const std::vector<std::pair<std::string, std::string>> kParameters = {
-    {"MODL", "UTM-30LX-EW"}, {"DMIN", "23"},  {"DMAX", "60000"}, {"ARES", "1440"},
-    {"AMIN", "0"},           {"AMAX", "1080"}, {"AFRT", "540"},  {"SCAN", "2400"},
-};
-
 struct Stream {
   hokuyo::ScanRequest request;
   std::string tag;
@@ -61,8 +48,10 @@ class SimulatedSensor::Impl {
         acceptor_(io_),
         scan_timer_(io_),
         rng_(options_.seed),
-        ranges_(kSteps),
-        intensities_(kSteps) {
+        period_ns_(sim::scan_period_ns(options_.sensor)),
+        ranges_(step_count(options_.sensor)),
+        intensities_(step_count(options_.sensor)) {
+    validate(options_.sensor);
     boot();
   }
 
@@ -106,8 +95,10 @@ class SimulatedSensor::Impl {
 
   std::uint32_t device_ms_of_scan(std::uint64_t index) const {
     std::lock_guard lock(counters_mutex_);
-    return static_cast<std::uint32_t>((clock_initial_ms_ + index * (kScanPeriodNs / 1'000'000)) & kWrapMask);
+    return device_ms_of_scan_unlocked(index);
   }
+
+  std::int64_t period_ns() const { return period_ns_; }
 
  private:
   // --- clock -------------------------------------------------------------------------------
@@ -128,14 +119,14 @@ class SimulatedSensor::Impl {
 
   // Host time at which scan `index` (counted from boot) starts.
   steady::time_point scan_start(std::uint64_t index) const {
-    const double ns = static_cast<double>(index) * static_cast<double>(kScanPeriodNs) / rate();
+    const double ns = static_cast<double>(index) * static_cast<double>(period_ns_) / rate();
     return boot_time_ + std::chrono::nanoseconds(static_cast<std::int64_t>(ns));
   }
 
   std::uint64_t scans_started_by(steady::time_point t) const {
     if (t < boot_time_) return 0;
     const auto ns = std::chrono::duration<double, std::nano>(t - boot_time_).count() * rate();
-    return static_cast<std::uint64_t>(ns / static_cast<double>(kScanPeriodNs));
+    return static_cast<std::uint64_t>(ns / static_cast<double>(period_ns_));
   }
 
   // --- connections -------------------------------------------------------------------------
@@ -206,8 +197,8 @@ class SimulatedSensor::Impl {
     const auto body = echo.substr(0, echo.find(';'));
     const auto command = body.substr(0, std::min<std::size_t>(2, body.size()));
     if (body == "SCIP2.0") return send(echo + "\n0\n\n");
-    if (body == "VV") return send(info_reply(echo, kVersion));
-    if (body == "PP") return send(info_reply(echo, kParameters));
+    if (body == "VV") return send(info_reply(echo, version_fields(options_.sensor)));
+    if (body == "PP") return send(info_reply(echo, parameter_fields(options_.sensor)));
     if (body == "II") return send(info_reply(echo, state_fields()));
     if (body == "BM") {
       const bool was_on = laser_on_;
@@ -233,9 +224,9 @@ class SimulatedSensor::Impl {
   std::vector<std::pair<std::string, std::string>> state_fields() const {
     std::string stamp;
     hokuyo::encode_value(device_ms_now(), 4, stamp);
-    return {{"MODL", "UTM-30LX-EW"},
+    return {{"MODL", options_.sensor.model},
             {"LASR", laser_on_ ? "ON" : "OFF"},
-            {"SCSP", "Standard motor speed(2400[rpm])"},
+            {"SCSP", "Standard motor speed(" + std::to_string(options_.sensor.rpm) + "[rpm])"},
             {"MESM", "Measuring by Normal Mode"},
             {"SBPS", "Ethernet 100 [Mbps]"},
             {"TIME", stamp},
@@ -266,7 +257,9 @@ class SimulatedSensor::Impl {
     const auto command = body.substr(0, 2);
     const auto request = hokuyo::parse_scan_echo(body);
     if (!request) return send(status_reply(echo, "01"));
-    if (request->end_step > kSteps - 1) return send(status_reply(echo, "04"));
+    // Steps outside AMIN..AMAX: "04", the sensor's "start or end step out of range".
+    if (request->start_step < options_.sensor.first_step || request->end_step > options_.sensor.last_step)
+      return send(status_reply(echo, "04"));
     if (time_adjust_) return send(status_reply(echo, "0F"));
     laser_on_ = true;  // the sensor switches the laser on for a measurement
     if (!request->streaming()) {
@@ -376,8 +369,11 @@ class SimulatedSensor::Impl {
     out += status_reply(echo, status);
   }
 
+  // Scan periods need not be whole milliseconds (450 rpm: 133.3 ms): the counter is the floor of
+  // the exact start time.
   std::uint32_t device_ms_of_scan_unlocked(std::uint64_t index) const {
-    return static_cast<std::uint32_t>((clock_initial_ms_ + index * (kScanPeriodNs / 1'000'000)) & kWrapMask);
+    const auto ms = static_cast<std::uint64_t>(index) * static_cast<std::uint64_t>(period_ns_) / 1'000'000;
+    return static_cast<std::uint32_t>((clock_initial_ms_ + ms) & kWrapMask);
   }
 
   void reboot() {
@@ -464,6 +460,7 @@ class SimulatedSensor::Impl {
   bool time_adjust_ = false;
   std::optional<Stream> stream_;
 
+  std::int64_t period_ns_;
   std::vector<std::uint32_t> ranges_;
   std::vector<std::uint32_t> intensities_;
   std::vector<std::uint32_t> values_;
@@ -482,5 +479,6 @@ std::uint16_t SimulatedSensor::port() const { return impl_->port(); }
 SimulatedSensorCounters SimulatedSensor::counters() const { return impl_->counters(); }
 void SimulatedSensor::drop_client() { impl_->drop_client(); }
 std::uint32_t SimulatedSensor::device_ms_of_scan(std::uint64_t index) const { return impl_->device_ms_of_scan(index); }
+std::int64_t SimulatedSensor::scan_period_ns() const { return impl_->period_ns(); }
 
 }  // namespace ugvwatch::sim
