@@ -76,3 +76,6 @@ file(WRITE ${CMAKE_BINARY_DIR}/ugvwatchd.service "${unit_text}")
 install(FILES ${CMAKE_BINARY_DIR}/ugvwatchd.service DESTINATION ${CMAKE_INSTALL_PREFIX}/lib/systemd/system)
 install(FILES config/ugvwatch.toml DESTINATION /etc/ugvwatch)
 install(FILES models/laser-model.txt DESTINATION ${CMAKE_INSTALL_DATADIR}/ugvwatch)
+# The build tree has the installed layout too (bin/, share/ugvwatch/), so that build/bin/ugvwatchd
+# finds its model where an installed one would (src/wiring/model_location.cpp).
+configure_file(models/laser-model.txt ${CMAKE_BINARY_DIR}/share/ugvwatch/laser-model.txt COPYONLY)

@@ -292,6 +292,29 @@ Codec<std::optional<double>> optional_number(Range range) {
           [](const std::optional<double>& value) { return value ? toml_float(*value) : std::string(); }};
 }
 
+// An integer in [lo, hi], or absent (then the setting's value comes from elsewhere).
+Codec<std::optional<int>> optional_integer(int lo, int hi) {
+  return {[lo, hi](const toml::node& node, std::optional<int>& out, const Reporter& report) {
+            int value = 0;
+            if (!read_integer_in(node, value, lo, hi, report)) return false;
+            out = value;
+            return true;
+          },
+          [](const std::optional<int>& value) { return value ? toml_integer(*value) : std::string(); }};
+}
+
+// A text, or absent (then the setting has a computed default).
+Codec<std::optional<std::string>> optional_text(std::function<std::string(const std::string&)> check) {
+  auto plain = text(std::move(check));
+  return {[read = plain.read](const toml::node& node, std::optional<std::string>& out, const Reporter& report) {
+            std::string value;
+            if (!read(node, value, report)) return false;
+            out = std::move(value);
+            return true;
+          },
+          [](const std::optional<std::string>& value) { return value ? toml_string(*value) : std::string(); }};
+}
+
 Codec<LaserAddress> laser_address() {
   return {[](const toml::node& node, LaserAddress& out, const Reporter& report) {
             const auto* s = node.as_string();
@@ -449,6 +472,14 @@ Setting make(std::string_view section, std::string_view name, ReloadScope scope,
                  write};
 }
 
+// For a setting whose absence has a meaning that no value of its own states.
+void unset_means(Setting& setting, std::string meaning) {
+  setting.effective = [write = setting.write, meaning = std::move(meaning)](const Config& config) {
+    auto value = write(config);
+    return value.empty() ? meaning : value;
+  };
+}
+
 std::vector<Setting> build_settings() {
   using R = ReloadScope;
   std::vector<Setting> s;
@@ -468,8 +499,10 @@ std::vector<Setting> build_settings() {
   laser("stall_timeout_ms", &LaserSettings::stall_timeout_ms, integer(50, 600000));
   laser("reconnect_backoff_min_ms", &LaserSettings::reconnect_backoff_min_ms, integer(1, 600000));
   laser("reconnect_backoff_max_ms", &LaserSettings::reconnect_backoff_max_ms, integer(1, 600000));
-  laser("first_step", &LaserSettings::first_step, integer(0, 9999));
-  laser("last_step", &LaserSettings::last_step, integer(0, 9999));
+  laser("first_step", &LaserSettings::first_step, optional_integer(0, 9999));
+  unset_means(s.back(), "the sensor's first step (AMIN of its PP reply)");
+  laser("last_step", &LaserSettings::last_step, optional_integer(0, 9999));
+  unset_means(s.back(), "the sensor's last step (AMAX of its PP reply)");
   laser("cluster", &LaserSettings::cluster, integer(1, 99));
   laser("skip_scans", &LaserSettings::skip_scans, integer(0, 9));
   // [camera]
@@ -517,7 +550,9 @@ std::vector<Setting> build_settings() {
   segmentation("mixed_pixel_noise", &SegmentationSettings::mixed_pixel_noise, number(closed(0.0, 10.0)));
   // [laser_model]
   s.push_back(make("laser_model", "path", R::detectors, &Config::laser_model, &LaserModelSettings::path,
-                   text(non_empty_text)));
+                   optional_text(non_empty_text)));
+  unset_means(s.back(), "the installed model: share/ugvwatch/laser-model.txt beside the executable's bin/, "
+                         "then the install prefix (docs/configuration.md)");
   s.push_back(make("laser_model", "threshold", R::live, &Config::laser_model, &LaserModelSettings::threshold,
                    number(closed(0.0, 1.0))));
   // Training settings: the daemon reads the model file, so a change has no effect on it.

@@ -26,6 +26,7 @@
 #include "ugvwatch/replay/recording_reader.hpp"
 #include "ugvwatch/replay/recording_writer.hpp"
 #include "ugvwatch/wiring/laser_options.hpp"
+#include "ugvwatch/wiring/model_location.hpp"
 #include "ugvwatch/wiring/sensor_options.hpp"
 
 namespace ugvwatch::daemon {
@@ -43,6 +44,7 @@ pipeline::PipelineOptions pipeline_options(const config::Config& c, bool replay)
   o.shed_policy = c.pipeline.shed_policy;
   o.fusion_rule = c.fusion.rule;
   o.threshold = c.fusion.threshold;
+  o.laser_threshold = c.laser_model.threshold;
   o.zone = c.alarm.zone;
   o.frame_width = c.camera.width;
   o.frame_height = c.camera.height;
@@ -97,6 +99,11 @@ struct Daemon::Components {
 
   std::atomic<SensorState> laser_state{SensorState::down};
   std::atomic<SensorState> camera_state{SensorState::off};
+  // Written by the laser driver's thread on a change, read for the heartbeat.
+  std::mutex laser_reason_mutex;
+  std::string laser_reason = "connecting";
+  std::string laser_model_path;
+  std::string laser_model_crc32;
 
   std::int64_t started_mono_ns = monotonic_ns();
   std::int64_t next_heartbeat_mono_ns = 0;
@@ -114,6 +121,13 @@ struct Daemon::Components {
     const auto dt = sample.time_ns - last_rates.time_ns;
     hb.laser = laser_state.load();
     hb.camera = camera_state.load();
+    hb.laser_reason = std::nullopt;
+    if (hb.laser != SensorState::ok) {
+      std::lock_guard lock(laser_reason_mutex);
+      hb.laser_reason = laser_reason;
+    }
+    hb.laser_model = laser_model_path;
+    hb.laser_model_crc32 = laser_model_crc32;
     hb.scans_hz = last_rates.time_ns ? rate(sample.scans, last_rates.scans, dt) : 0.0;
     hb.frames_hz = last_rates.time_ns ? rate(sample.frames, last_rates.frames, dt) : 0.0;
     hb.cycles_hz = last_rates.time_ns ? rate(sample.cycles, last_rates.cycles, dt) : 0.0;
@@ -169,14 +183,22 @@ std::unique_ptr<Daemon::Components> Daemon::build(const config::Config& config, 
   c->config = config;
   c->replay = !options_.replay_directory.empty();
 
+  const auto model_search = wiring::locate_laser_model(config.laser_model.path);
+  if (!model_search.found) {
+    error = model_search.error("laser_model.path");
+    return nullptr;
+  }
   std::unique_ptr<laser::LaserDetector> detector;
   try {
-    detector = std::make_unique<laser::LaserDetector>(laser::load_model(config.laser_model.path),
+    detector = std::make_unique<laser::LaserDetector>(laser::load_model(*model_search.found),
                                                       wiring::segmentation_params(config.segmentation));
   } catch (const std::exception& e) {
     error = std::string("laser_model.path: ") + e.what();
     return nullptr;
   }
+  c->laser_model_path = model_search.found->string();
+  c->laser_model_crc32 = wiring::file_digest(*model_search.found);
+  spdlog::info("laser model: {} (crc32 {})", c->laser_model_path, c->laser_model_crc32);
 
   auto sender = output::UdpSender::open(output::sender_options(config.alarm));
   if (!sender) {
@@ -331,6 +353,10 @@ std::unique_ptr<Daemon::Components> Daemon::build(const config::Config& config, 
   c->laser = std::make_unique<hokuyo::HokuyoDriver>(
       wiring::laser_driver_options(config), [raw = c.get()](const Scan& scan) { raw->pipeline->offer_scan(scan); },
       [raw = c.get()](SensorState state, std::string_view reason) {
+        {
+          std::lock_guard lock(raw->laser_reason_mutex);
+          raw->laser_reason = reason;
+        }
         raw->laser_state = state;
         spdlog::info("laser {}: {}", to_string(state), reason);
       },

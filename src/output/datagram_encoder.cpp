@@ -175,6 +175,14 @@ Result<std::string_view> DatagramEncoder::encode(const HeartbeatMessage& message
     fmt::format_to(std::back_inserter(text_), R"(,"send_errors":{})", *message.send_errors);
   if (message.record_errors)
     fmt::format_to(std::back_inserter(text_), R"(,"record_errors":{})", *message.record_errors);
+  const auto text_field = [&](std::string_view name, const std::optional<std::string>& value) {
+    if (!value) return;
+    fmt::format_to(std::back_inserter(text_), R"(,"{}":)", name);
+    detail::append_json_string(text_, *value);
+  };
+  text_field("laser_reason", message.laser_reason);
+  text_field("laser_model", message.laser_model);
+  text_field("laser_model_crc32", message.laser_model_crc32);
   text_.push_back('}');
   if (text_.size() > max_datagram_bytes)
     return Error{fmt::format("heartbeat: {} bytes, more than {} (a number is too large to write)",

@@ -58,6 +58,13 @@ class Fields {
     return result;
   }
 
+  [[nodiscard]] std::optional<std::string> optional_text(const char* name) const {
+    const json* value = find(name);
+    if (value == nullptr) return std::nullopt;
+    if (!value->is_string()) reject(path(name), "not a string");
+    return value->get<std::string>();
+  }
+
   [[nodiscard]] bool boolean(const char* name) const { return boolean_value(name, required(name)); }
 
   [[nodiscard]] std::optional<bool> optional_boolean(const char* name) const {
@@ -191,6 +198,9 @@ HeartbeatMessage parse_heartbeat(const Fields& f) {
   if (f.find("uptime_s") != nullptr) m.uptime_s = f.non_negative("uptime_s");
   m.send_errors = f.optional_count("send_errors");
   m.record_errors = f.optional_count("record_errors");
+  m.laser_reason = f.optional_text("laser_reason");
+  m.laser_model = f.optional_text("laser_model");
+  m.laser_model_crc32 = f.optional_text("laser_model_crc32");
   return m;
 }
 

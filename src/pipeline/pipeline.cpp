@@ -238,7 +238,9 @@ void Pipeline::process(const Scan& scan, const Frame* frame, bool skip_vision) {
     c.p_laser = d.probability;
     c.p_camera = p_camera_[i];
     c.p = fusion::fuse(options_.fusion_rule, c.p_laser, c.p_camera);
-    c.human = c.p >= options_.threshold;
+    // Judged by the laser alone, a cluster meets the laser's own operating point (laser_model.threshold,
+    // measured on held-out real scans; docs/evaluation.md), not the fusion's.
+    c.human = c.p >= (c.p_camera ? options_.threshold : options_.laser_threshold);
     c.in_zone = options_.zone.contains(c.x, c.y);
     result_.alarm = result_.alarm || (c.human && c.in_zone);
   }

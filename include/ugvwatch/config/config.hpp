@@ -29,8 +29,9 @@ struct LaserSettings {
   int stall_timeout_ms = 2000;  // no complete scan for this long: reconnect (after "stale")
   int reconnect_backoff_min_ms = 100;
   int reconnect_backoff_max_ms = 5000;
-  int first_step = 0;    // SCIP start step
-  int last_step = 1080;  // SCIP end step (UTM-30LX-EW: 0..1080)
+  // SCIP start and end step; unset: the whole range the sensor's PP reply reports (AMIN..AMAX).
+  std::optional<int> first_step;
+  std::optional<int> last_step;
   int cluster = 1;       // SCIP cluster count: adjacent steps merged into one reading
   int skip_scans = 0;    // SCIP scan interval: scans skipped between two sent
   friend bool operator==(const LaserSettings&, const LaserSettings&) = default;
@@ -103,7 +104,8 @@ struct SegmentationSettings {
 enum class LaserFeatureSet { basis, basis_dist, proposed };
 
 struct LaserModelSettings {
-  std::string path = "/usr/share/ugvwatch/laser-model.txt";
+  // Unset: the installed model, looked for beside the executable (docs/configuration.md).
+  std::optional<std::string> path;
   double threshold = 0.5;                                   // P_laser at or above: human (laser alone)
   int rounds = 20;                                          // boosting rounds T (training)
   LaserFeatureSet feature_set = LaserFeatureSet::proposed;  // (training)

@@ -68,6 +68,13 @@ struct HeartbeatMessage {
   // Recording on: records (laser events, frames) lost since start because they could not be
   // written (disk full, I/O error) or the writer fell behind. Absent when not recording.
   std::optional<std::uint64_t> record_errors;
+  // Why the laser is not ok (the last failure: refused, steps outside PP's range, ...); absent
+  // while it is ok.
+  std::optional<std::string> laser_reason;
+  // The laser model the daemon runs (its path, and the CRC-32 of its bytes as 8 hex digits), so
+  // that a site-adapted model is visible in the field.
+  std::optional<std::string> laser_model;
+  std::optional<std::string> laser_model_crc32;
 
   friend bool operator==(const HeartbeatMessage&, const HeartbeatMessage&) = default;
 };

@@ -20,7 +20,7 @@ struct ClusterResult {
   double p_laser = 0.0;
   std::optional<double> p_camera;  // nullopt: the camera did not see it
   double p = 0.0;                  // fused
-  bool human = false;              // p >= threshold
+  bool human = false;              // p >= threshold (laser_threshold without p_camera)
   bool in_zone = false;            // inside the alarm zone
 };
 

@@ -48,7 +48,8 @@ struct PipelineOptions {
   SyncOptions sync;
   config::ShedPolicy shed_policy = config::ShedPolicy::drop_oldest;
   config::FusionRule fusion_rule = config::FusionRule::mean;
-  double threshold = 0.5;
+  double threshold = 0.5;        // fused P at or above: human (a cluster the camera judged)
+  double laser_threshold = 0.5;  // P_laser at or above: human (a cluster the camera did not judge)
   config::AlarmZone zone;
   int frame_width = 752;   // frames are preallocated at this size
   int frame_height = 480;

@@ -1,0 +1,141 @@
+// ugvwatchd run as a new user runs it: the built binary with the shipped configuration, only the
+// laser's address and the alarm destination set; against the UTM-30LX-EW and against another
+// Hokuyo whose PP reports other steps (docs/reliability.md, "Sensor and model setup").
+#include <catch2/catch.hpp>
+
+#include <csignal>
+#include <regex>
+
+#include "daemon_rig.hpp"
+#include "support/child_process.hpp"
+#include "ugvwatch/sim/sensor_profile.hpp"
+
+using namespace ugvwatch;
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kShippedConfig = (fs::path(UGVWATCH_SOURCE_DIR) / "config" / "ugvwatch.toml").string();
+
+// A 1024-step scanner of 0.35 deg (the real development recordings' kind): steps 128..895, 7.5 Hz.
+hokuyo::SensorParameters urg_1024() {
+  auto p = sim::utm30lx_ew_parameters();
+  p.model = "URG-1024-TEST";
+  p.angular_resolution = 1024;
+  p.first_step = 128;
+  p.last_step = 895;
+  p.front_step = 512;
+  p.rpm = 450;
+  p.max_range_mm = 30000;
+  return p;
+}
+
+std::unique_ptr<sim::SimulatedSensor> start_sensor(const hokuyo::SensorParameters& profile) {
+  sim::SimulatedSensorOptions options;
+  options.sensor = profile;
+  auto sensor = std::make_unique<sim::SimulatedSensor>(
+      options, std::make_unique<sim::SceneScanSource>(sim::ScenarioKind::gym_static, 3, profile));
+  sensor->start();
+  return sensor;
+}
+
+std::vector<std::string> newcomer_command(std::uint16_t laser_port, std::uint16_t alarm_port,
+                                          std::vector<std::string> more = {}) {
+  std::vector<std::string> argv = {UGVWATCH_DAEMON_PATH, "--config", kShippedConfig, "--set",
+                                   "laser.address=\"tcp://127.0.0.1:" + std::to_string(laser_port) + "\"", "--set",
+                                   "alarm.destinations=[\"127.0.0.1:" + std::to_string(alarm_port) + "\"]"};
+  for (auto& m : more) {
+    argv.push_back("--set");
+    argv.push_back(std::move(m));
+  }
+  return argv;
+}
+
+template <typename T>
+std::vector<T> only(const std::vector<output::AlarmMessage>& messages) {
+  std::vector<T> out;
+  for (const auto& m : messages)
+    if (const auto* t = std::get_if<T>(&m)) out.push_back(*t);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("ugvwatchd from the build tree with the shipped config finds its model and names it", "[daemon][process]") {
+  auto sensor = start_sensor(sim::utm30lx_ew_parameters());
+  testing::UdpCollector alarms;
+  testing::ChildProcess daemon(newcomer_command(sensor->port(), alarms.port()));
+  REQUIRE(daemon.started());
+  const auto messages = alarms.collect(3000ms);
+  const auto detections = only<output::DetectionMessage>(messages);
+  const auto heartbeats = only<output::HeartbeatMessage>(messages);
+  CHECK(detections.size() > 20);  // people stand in the static gym
+  REQUIRE_FALSE(heartbeats.empty());
+  const auto& hb = heartbeats.back();
+  CHECK(hb.laser == SensorState::ok);
+  CHECK_FALSE(hb.laser_reason);
+  REQUIRE(hb.laser_model);
+  // The build tree's copy: build/share/ugvwatch/ beside build/bin/.
+  const auto expected = (fs::path(UGVWATCH_DAEMON_PATH).parent_path().parent_path() / "share" / "ugvwatch" /
+                         "laser-model.txt").lexically_normal();
+  CHECK(fs::equivalent(*hb.laser_model, expected));
+  REQUIRE(hb.laser_model_crc32);
+  CHECK(std::regex_match(*hb.laser_model_crc32, std::regex("[0-9a-f]{8}")));
+  ::kill(daemon.pid(), SIGTERM);
+  CHECK(daemon.finish(5s) == 0);
+  CHECK(daemon.err().find("laser model: " + expected.string() + " (crc32 " + *hb.laser_model_crc32 + ")") !=
+        std::string::npos);
+}
+
+TEST_CASE("ugvwatchd: a laser_model.path that is set must exist; the error names it", "[daemon][process]") {
+  auto sensor = start_sensor(sim::utm30lx_ew_parameters());
+  testing::UdpCollector alarms;
+  const auto missing = (fs::temp_directory_path() / "ugvwatch-no-such-model.txt").string();
+  testing::ChildProcess daemon(
+      newcomer_command(sensor->port(), alarms.port(), {"laser_model.path=\"" + missing + "\""}));
+  CHECK(daemon.finish(10s) == 1);
+  CHECK(daemon.err().find("laser_model.path: " + missing + ": cannot open for reading") != std::string::npos);
+}
+
+TEST_CASE("ugvwatchd streams from a 1024-step Hokuyo (PP: AMIN 128, AMAX 895) with the default steps",
+          "[daemon][process]") {
+  auto sensor = start_sensor(urg_1024());
+  testing::UdpCollector alarms;
+  testing::ChildProcess daemon(newcomer_command(sensor->port(), alarms.port(), {"alarm.send_empty=true"}));
+  REQUIRE(daemon.started());
+  const auto messages = alarms.collect(3000ms);
+  const auto detections = only<output::DetectionMessage>(messages);
+  // 7.5 Hz for about 3 s, less the start.
+  CHECK(detections.size() >= 12);
+  std::size_t humans = 0;
+  for (const auto& d : detections) humans += d.humans.size();
+  CHECK(humans > 0);
+  const auto heartbeats = only<output::HeartbeatMessage>(messages);
+  REQUIRE_FALSE(heartbeats.empty());
+  CHECK(heartbeats.back().laser == SensorState::ok);
+  ::kill(daemon.pid(), SIGTERM);
+  CHECK(daemon.finish(5s) == 0);
+  CHECK(daemon.err().find("streaming steps 128..895 of the URG-1024-TEST") != std::string::npos);
+}
+
+TEST_CASE("ugvwatchd: steps outside the sensor's PP range: one clear error, laser down with the reason, alive",
+          "[daemon][process][fault]") {
+  auto sensor = start_sensor(urg_1024());
+  testing::UdpCollector alarms;
+  testing::ChildProcess daemon(newcomer_command(sensor->port(), alarms.port(),
+                                                {"laser.first_step=0", "laser.last_step=1080", "alarm.heartbeat_hz=5.0"}));
+  REQUIRE(daemon.started());
+  const auto messages = alarms.collect(2500ms);
+  CHECK(only<output::DetectionMessage>(messages).empty());
+  const auto heartbeats = only<output::HeartbeatMessage>(messages);
+  REQUIRE(heartbeats.size() >= 5);
+  const auto& hb = heartbeats.back();
+  CHECK(hb.laser == SensorState::down);
+  REQUIRE(hb.laser_reason);
+  CHECK_THAT(*hb.laser_reason, Catch::Contains("steps 0..1080 requested") && Catch::Contains("AMIN 128, AMAX 895"));
+  // Retried at the slowest back-off, not in a tight loop: one handshake so far in 2.5 s.
+  CHECK(sensor->counters().connections == 1);
+  ::kill(daemon.pid(), SIGTERM);
+  CHECK(daemon.finish(5s) == 0);
+}
