@@ -292,6 +292,49 @@ Codec<std::optional<double>> optional_number(Range range) {
           [](const std::optional<double>& value) { return value ? toml_float(*value) : std::string(); }};
 }
 
+// [[min_bearing_deg, max_bearing_deg, max_range_m], ...]: where the vehicle's own body is.
+Codec<std::vector<std::array<double, 3>>> mask_regions() {
+  auto element = numbers<3>(closed(-1e9, 1e9), "[min_bearing_deg, max_bearing_deg, max_range_m]");
+  return {[read_element = element.read](const toml::node& node, std::vector<std::array<double, 3>>& out,
+                                        const Reporter& report) {
+            const auto* array = node.as_array();
+            if (array == nullptr) {
+              report(node, "expected an array of [min_bearing_deg, max_bearing_deg, max_range_m], got " +
+                               describe(node));
+              return false;
+            }
+            std::vector<std::array<double, 3>> regions;
+            bool ok = true;
+            for (std::size_t i = 0; i < array->size(); ++i) {
+              const auto& item = (*array)[i];
+              const auto item_report = report.sub("[" + std::to_string(i) + "]");
+              std::array<double, 3> r{};
+              if (!read_element(item, r, item_report)) {
+                ok = false;
+                continue;
+              }
+              if (!(r[0] >= -180.0 && r[1] <= 180.0 && r[0] < r[1])) {
+                item_report(item, "bearings must satisfy -180 <= min < max <= 180 (degrees, 0 ahead, positive left)");
+                ok = false;
+              } else if (!(r[2] > 0.0 && r[2] <= 100.0)) {
+                item_report(item, "max_range_m must be in (0, 100]");
+                ok = false;
+              }
+              regions.push_back(r);
+            }
+            if (ok) out = std::move(regions);
+            return ok;
+          },
+          [](const std::vector<std::array<double, 3>>& regions) {
+            std::string text = "[";
+            for (std::size_t i = 0; i < regions.size(); ++i) {
+              text += (i == 0 ? "[" : ", [") + toml_float(regions[i][0]) + ", " + toml_float(regions[i][1]) + ", " +
+                      toml_float(regions[i][2]) + "]";
+            }
+            return text + "]";
+          }};
+}
+
 // An integer in [lo, hi], or absent (then the setting's value comes from elsewhere).
 Codec<std::optional<int>> optional_integer(int lo, int hi) {
   return {[lo, hi](const toml::node& node, std::optional<int>& out, const Reporter& report) {
@@ -548,6 +591,7 @@ std::vector<Setting> build_settings() {
   segmentation("mixed_pixel_spacing_factor", &SegmentationSettings::mixed_pixel_spacing_factor,
                number(closed(0.0, 100.0)));
   segmentation("mixed_pixel_noise", &SegmentationSettings::mixed_pixel_noise, number(closed(0.0, 10.0)));
+  segmentation("vehicle_mask", &SegmentationSettings::vehicle_mask, mask_regions());
   // [laser_model]
   s.push_back(make("laser_model", "path", R::detectors, &Config::laser_model, &LaserModelSettings::path,
                    optional_text(non_empty_text)));

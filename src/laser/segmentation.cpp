@@ -33,6 +33,11 @@ void validate(const SegmentationParams& p) {
           "mixed_pixel_spacing_factor must be finite and >= 0");
   require(std::isfinite(p.mixed_pixel_noise_m) && p.mixed_pixel_noise_m >= 0.0,
           "mixed_pixel_noise_m must be finite and >= 0");
+  for (const auto& m : p.vehicle_mask) {
+    require(std::isfinite(m.min_bearing_rad) && std::isfinite(m.max_bearing_rad) && m.min_bearing_rad < m.max_bearing_rad,
+            "vehicle_mask: each region needs finite bearings, min < max");
+    require(std::isfinite(m.max_range_m) && m.max_range_m > 0.0, "vehicle_mask: max_range_m must be finite and > 0");
+  }
 }
 
 Segmenter::Segmenter(SegmentationParams params) : params_(params) {
@@ -47,7 +52,11 @@ std::vector<Cluster> Segmenter::segment(const Scan& scan) {
 
 void Segmenter::segment(const Scan& scan, std::vector<Cluster>& out) {
   projector_.project(scan, all_points_);
-  std::erase_if(all_points_, [&](const ScanPoint& p) { return p.range_m > params_.max_range_m; });
+  std::erase_if(all_points_, [&](const ScanPoint& p) {
+    if (p.range_m > params_.max_range_m) return true;
+    return std::any_of(params_.vehicle_mask.begin(), params_.vehicle_mask.end(),
+                       [&](const MaskRegion& m) { return m.contains(p.bearing_rad, p.range_m); });
+  });
   remove_mixed_pixels();
   split_at_jumps();
   merge_close_segments();

@@ -7,6 +7,8 @@ laser::SegmentationParams segmentation_params(const config::SegmentationSettings
   p.jump_distance_m = s.jump_distance;
   p.merge_distance_m = s.merge_distance;
   p.merge_lookahead = static_cast<std::size_t>(s.merge_lookahead);
+  constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
+  for (const auto& m : s.vehicle_mask) p.vehicle_mask.push_back({m[0] * kRadPerDeg, m[1] * kRadPerDeg, m[2]});
   p.min_points = static_cast<std::size_t>(s.min_points);
   p.max_range_m = s.max_range;
   p.remove_mixed_pixels = s.remove_mixed_pixels;

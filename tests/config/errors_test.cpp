@@ -98,6 +98,14 @@ TEST_CASE("config: out-of-range values", "[config]") {
               "1 is not in the range (0, 1)");
   check_error("[laser]\nlast_step = 10000\n", "last_step", "laser.last_step",
               "10000 is not in the range [0, 9999]");
+  check_error("[segmentation]\nvehicle_mask = [[-120.0, -130.0, 0.8]]\n", "vehicle_mask",
+              "segmentation.vehicle_mask[0]",
+              "bearings must satisfy -180 <= min < max <= 180 (degrees, 0 ahead, positive left)");
+  check_error("[segmentation]\nvehicle_mask = [[-135.0, -125.0, 0.0]]\n", "vehicle_mask",
+              "segmentation.vehicle_mask[0]", "max_range_m must be in (0, 100]");
+  check_error("[segmentation]\nvehicle_mask = [[-135.0, -125.0]]\n", "vehicle_mask",
+              "segmentation.vehicle_mask[0]",
+              "expected 3 numbers [min_bearing_deg, max_bearing_deg, max_range_m], got 2");
   check_error("[fusion]\nthreshold = nan\n", "threshold", "fusion.threshold", "nan is not a finite number");
 }
 

@@ -250,3 +250,34 @@ TEST_CASE("laser: bad segmentation parameters are rejected by name", "[laser][se
   p.mixed_pixel_noise_m = std::nan("");
   CHECK_THROWS_WITH(Segmenter{p}, Contains("mixed_pixel_noise_m"));
 }
+
+TEST_CASE("laser: the vehicle mask drops the robot's own body before segmentation", "[laser][segmentation]") {
+  Scene scene;
+  // A strut of the robot at -130 deg, 0.5 m away (seen over -133.4..-126.6 deg), and a leg-sized
+  // pole at -112 deg, 0.6 m away (-116.8..-107.2 deg).
+  const int body = scene.add(Circle{0.5 * std::cos(-130.0 * kDeg), 0.5 * std::sin(-130.0 * kDeg), 0.03});
+  const int pole = scene.add(Circle{0.6 * std::cos(-112.0 * kDeg), 0.6 * std::sin(-112.0 * kDeg), 0.05});
+  const auto cast = scene.cast(utm_geometry(), kUtmReadings);
+  const auto body_beams = beams_hitting(cast.hit, body);
+  const auto pole_beams = beams_hitting(cast.hit, pole);
+  REQUIRE(body_beams.size() >= 3);
+  REQUIRE(pole_beams.size() >= 3);
+
+  SegmentationParams params;
+  const auto unmasked = Segmenter(params).segment(cast.scan);
+  CHECK(cluster_containing(unmasked, body_beams.front()) != nullptr);
+
+  params.vehicle_mask.push_back({-135.0 * kDeg, -125.0 * kDeg, 0.8});
+  const auto masked = Segmenter(params).segment(cast.scan);
+  for (const std::size_t b : body_beams) CHECK(cluster_containing(masked, b) == nullptr);
+  // Outside the region's bearings the world is kept, however near.
+  CHECK(cluster_containing(masked, pole_beams.front()) != nullptr);
+
+  // A region only covers what is nearer than its range.
+  params.vehicle_mask = {{-135.0 * kDeg, -125.0 * kDeg, 0.3}};
+  const auto short_mask = Segmenter(params).segment(cast.scan);
+  CHECK(cluster_containing(short_mask, body_beams.front()) != nullptr);
+
+  params.vehicle_mask = {{-1.0, -2.0, 0.5}};
+  CHECK_THROWS_WITH(Segmenter(params), Contains("vehicle_mask"));
+}

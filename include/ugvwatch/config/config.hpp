@@ -98,6 +98,9 @@ struct SegmentationSettings {
   bool remove_mixed_pixels = true;
   double mixed_pixel_spacing_factor = 5.0;  // tolerates surfaces up to ~78 deg of incidence
   double mixed_pixel_noise = 0.05;          // m, a little above the UTM-30LX-EW's +-30 mm
+  // The vehicle's own body: [min_bearing_deg, max_bearing_deg, max_range_m] regions whose readings
+  // are dropped before detection (bearing 0 ahead, positive to the left).
+  std::vector<std::array<double, 3>> vehicle_mask;
   friend bool operator==(const SegmentationSettings&, const SegmentationSettings&) = default;
 };
 

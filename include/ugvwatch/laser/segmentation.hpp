@@ -13,6 +13,19 @@
 
 namespace ugvwatch::laser {
 
+// Where the vehicle's own body is in the scan: readings within this bearing interval (REP-103,
+// radians, min < max) and nearer than max_range_m are the robot, not the world, and are dropped
+// before segmentation (docs/configuration.md, segmentation.vehicle_mask).
+struct MaskRegion {
+  double min_bearing_rad = 0.0;
+  double max_bearing_rad = 0.0;
+  double max_range_m = 0.0;
+  [[nodiscard]] bool contains(double bearing_rad, double range_m) const {
+    return range_m < max_range_m && bearing_rad >= min_bearing_rad && bearing_rad <= max_bearing_rad;
+  }
+  friend bool operator==(const MaskRegion&, const MaskRegion&) = default;
+};
+
 struct SegmentationParams {
   // T_delta: consecutive valid points farther apart than this start a new cluster. The paper's value.
   double jump_distance_m = 0.30;
@@ -35,6 +48,9 @@ struct SegmentationParams {
   // Close segments are close in bearing too, so a bounded look-ahead loses little and bounds the
   // cost on noisy scans with hundreds of segments.
   std::size_t merge_lookahead = 16;
+
+  // The vehicle's own body: readings in any of these regions are dropped first.
+  std::vector<MaskRegion> vehicle_mask;
 };
 
 // Throws std::invalid_argument naming the first parameter out of range.
