@@ -1,6 +1,8 @@
 // ugvwatch train-laser: builds a labelled cluster set from simulated scenarios (and optionally
 // labelled recordings), prints the Table 2 cross-validation of the three feature sets and writes
 // the final model.
+#include <fmt/format.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +13,9 @@
 #include "config_options.hpp"
 #include "subcommands.hpp"
 #include "ugvwatch/evaluation/laser_training.hpp"
+#include "ugvwatch/evaluation/real_corpus.hpp"
+#include "ugvwatch/evaluation/real_folds.hpp"
+#include "ugvwatch/evaluation/real_folds_report.hpp"
 #include "ugvwatch/evaluation/real_scans.hpp"
 #include "ugvwatch/wiring/laser_options.hpp"
 #include "ugvwatch/evaluation/training_scenes.hpp"
@@ -42,6 +47,13 @@ struct Options {
   std::string labels;
   std::string recording;
   std::vector<std::string> real_scans;
+  std::string real_dir;                  // the real development set (docs/evaluation.md, "Real scans")
+  std::optional<double> sim_per_real;    // with --real-dir: simulated samples per real one
+  std::size_t splits = 2;
+  std::size_t real_folds = 0;            // with --real-dir: time blocks of the nested folds (0: none)
+  std::vector<std::string> recipes{"0:20:2", "1:20:2", "1:60:4", "3:60:4", "1:150:4", "1:150:8"};
+  double target_false_per_scan = 0.05;
+  std::string report;                    // with --real-folds: where the tables go (Markdown, CSV)
   std::string out;
 };
 
@@ -64,6 +76,13 @@ std::string command_line(const Options& o) {
       << " --seed " << o.seed;
   if (!o.config.file.empty()) out << " --config " << o.config.file;
   for (const auto& s : o.config.overrides) out << " --set " << s;
+  if (o.splits != 2) out << " --splits " << o.splits;
+  if (!o.real_dir.empty()) out << " --real-dir " << std::filesystem::path(o.real_dir).filename().string();
+  if (o.sim_per_real) out << " --sim-per-real " << *o.sim_per_real;
+  if (o.real_folds > 0) {
+    out << " --real-folds " << o.real_folds << " --recipes " << joined(o.recipes) << " --target-false-per-scan "
+        << o.target_false_per_scan;
+  }
   if (!o.labels.empty()) out << " --labels " << o.labels;
   if (!o.recording.empty()) out << " --recording " << o.recording;
   for (const auto& r : o.real_scans) out << " --real-scans " << r;
@@ -151,6 +170,84 @@ std::optional<ev::LabelledRecording> load_recording(const Options& o) {
   return rec;
 }
 
+std::optional<ev::RealTrainingRecipe> parse_recipe(const std::string& text) {
+  ev::RealTrainingRecipe r;
+  char colon1 = 0, colon2 = 0;
+  std::istringstream in(text);
+  if (!(in >> r.sim_per_real >> colon1 >> r.rounds >> colon2 >> r.splits) || colon1 != ':' || colon2 != ':' ||
+      !in.eof() || r.sim_per_real < 0 || r.rounds == 0 || r.splits == 0) {
+    return std::nullopt;
+  }
+  return r;
+}
+
+void write_text(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  if (!out) throw std::runtime_error(path.string() + ": cannot write");
+}
+
+// --real-dir: the simulated runs and the real development set; with --real-folds the recipe and
+// threshold are chosen by nested run/time folds first (docs/evaluation.md, "Real scans").
+int run_with_real(const Options& o, const ev::LaserTrainingPlan& plan) {
+  std::vector<ev::RealTrainingRecipe> recipes;
+  for (const auto& text : o.recipes) {
+    const auto r = parse_recipe(text);
+    if (!r) {
+      std::cerr << "ugvwatch train-laser: --recipes: '" << text << "' is not SIM_PER_REAL:ROUNDS:SPLITS\n";
+      return 2;
+    }
+    recipes.push_back(*r);
+  }
+  const ev::LaserDataset simulated = ev::build_simulated_dataset(plan.runs, plan.segmentation, progress);
+  ev::RealCorpusOptions corpus_options;
+  if (o.real_folds > 0) corpus_options.blocks = o.real_folds;
+  const ev::RealCorpus corpus = ev::load_real_corpus(o.real_dir, plan.segmentation, corpus_options, progress);
+  for (const auto& e : corpus.errors) std::cerr << "ugvwatch train-laser: skipped: " << e << "\n";
+
+  ev::RealTrainingRecipe recipe{0.0, o.rounds, o.splits};
+  std::optional<double> threshold;
+  const ev::LaserDataset real = ev::real_training_set(corpus, {});
+  if (o.real_folds > 0) {
+    ev::RealFoldsPlan folds;
+    folds.simulated = &simulated;
+    folds.corpus = &corpus;
+    folds.recipes = recipes;
+    folds.target_false_per_scan = o.target_false_per_scan;
+    folds.feature_set = plan.feature_set;
+    folds.seed = plan.seed;
+    const auto result = ev::run_real_folds(folds, progress);
+    const auto held_out = ev::real_folds_table(result, o.target_false_per_scan);
+    const auto choice = ev::real_recipes_table(result, o.target_false_per_scan);
+    std::cout << ev::to_markdown(held_out) << "\n" << ev::to_markdown(choice) << "\n";
+    if (!o.report.empty()) {
+      std::filesystem::create_directories(o.report);
+      write_text(std::filesystem::path(o.report) / "real_folds.md", ev::to_markdown(held_out) + "\n" + ev::to_markdown(choice));
+      write_text(std::filesystem::path(o.report) / (held_out.name + ".csv"), ev::to_csv(held_out));
+      write_text(std::filesystem::path(o.report) / (choice.name + ".csv"), ev::to_csv(choice));
+      ev::write_real_det_plot(std::filesystem::path(o.report) / "det_real_folds.png", result);
+    }
+    recipe = result.chosen;
+    threshold = result.threshold;
+  } else {
+    recipe.sim_per_real = o.sim_per_real.value_or(real.size() > 0 ? static_cast<double>(simulated.size()) /
+                                                                        static_cast<double>(real.size())
+                                                                  : 0.0);
+  }
+  progress(fmt::format("training {} on {} simulated and {} real clusters", recipe.name(), simulated.size(), real.size()));
+  const laser::Model model = ev::train_recipe(simulated, real, recipe, plan.feature_set, plan.seed);
+  std::string command = command_line(o);
+  command += "\n# recipe: " + recipe.name();
+  if (threshold) command += fmt::format("\n# operating point (nested time folds): laser_model.threshold = {:.3f}", *threshold);
+  save_with_provenance(o.out, model, command);
+  if (!(laser::load_model(o.out) == model)) throw std::runtime_error(o.out + ": written model reads back different");
+  std::cout << "model: " << o.out << " (" << recipe.name() << ", " << model.used_features().count()
+            << " features used, Platt A " << model.platt().a << " B " << model.platt().b << ")";
+  if (threshold) std::cout << fmt::format("; threshold {:.3f}", *threshold);
+  std::cout << "\n";
+  return 0;
+}
+
 int run(const Options& o) {
   const auto feature_set = laser::parse_feature_set(o.feature_set);
   if (!feature_set) {
@@ -175,6 +272,24 @@ int run(const Options& o) {
   plan.folds = o.folds;
   plan.seed = o.seed;
   plan.compare_feature_sets = !o.no_compare;
+  plan.boosting.splits_per_learner = o.splits;
+  if (!o.real_dir.empty()) {
+    if (!o.recording.empty() || !o.real_scans.empty()) {
+      std::cerr << "ugvwatch train-laser: --real-dir takes the whole development set: it does not go with "
+                   "--recording or --real-scans\n";
+      return 2;
+    }
+    try {
+      return run_with_real(o, plan);
+    } catch (const std::exception& e) {
+      std::cerr << "ugvwatch train-laser: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  if (o.real_folds > 0 || o.sim_per_real) {
+    std::cerr << "ugvwatch train-laser: --real-folds and --sim-per-real need --real-dir\n";
+    return 2;
+  }
   try {
     if (!o.recording.empty()) {
       auto rec = load_recording(o);
@@ -264,6 +379,26 @@ Runner add_train_laser(CLI::App& app) {
   sub->add_option("--real-scans", o->real_scans,
                   "JSON-lines scan file (.jsonl or .jsonl.gz); without --labels its \"legs\" are the labels")
       ->check(CLI::ExistingFile);
+  sub->add_option("--splits", o->splits, "splits per boosted tree (paper: 2)")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  sub->add_option("--real-dir", o->real_dir,
+                  "the real development set: *_extracted and negative_* JSON-lines files (docs/evaluation.md)")
+      ->check(CLI::ExistingDirectory);
+  sub->add_option("--sim-per-real", o->sim_per_real,
+                  "with --real-dir: simulated clusters per real one (default: all simulated clusters)")
+      ->check(CLI::Range(0.0, 1000.0));
+  sub->add_option("--real-folds", o->real_folds,
+                  "with --real-dir: choose the recipe and threshold by nested folds over this many time blocks")
+      ->check(CLI::Range(3, 20));
+  sub->add_option("--recipes", o->recipes, "with --real-folds: SIM_PER_REAL:ROUNDS:SPLITS candidates")
+      ->delimiter(',')
+      ->capture_default_str();
+  sub->add_option("--target-false-per-scan", o->target_false_per_scan,
+                  "with --real-folds: the operating point, false humans per empty-room scan")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  sub->add_option("--report", o->report, "with --real-folds: directory for the tables (Markdown, CSV) and DET plot");
   sub->add_option("--out", o->out, "model file to write")->required();
   return [o] { return run(*o); };
 }

@@ -8,6 +8,10 @@ ugvwatch_add_module(ugvwatch_evaluation
     laser_dataset.cpp
     json_lines.cpp
     real_scans.cpp
+    static_clutter.cpp
+    real_corpus.cpp
+    real_folds.cpp
+    real_folds_report.cpp
     labels.cpp
     metrics.cpp
     table.cpp

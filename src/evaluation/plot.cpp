@@ -184,7 +184,7 @@ void write_det_plot(const std::filesystem::path& path, const DetPlot& plot) {
     draw_polyline(img, f, data, colour(s), 2);
     labels.push_back(plot.series[s].label);
   }
-  frame_labels(img, f, plot.title, "false positive rate", "miss rate");
+  frame_labels(img, f, plot.title, plot.x_label, "miss rate");
   legend(img, f, labels, Corner::top_right);
   write_png(path, img);
 }

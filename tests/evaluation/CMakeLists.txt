@@ -6,6 +6,7 @@ ugvwatch_test(test_evaluation
     test_metrics.cpp
     test_plot_table.cpp
     test_real_scans.cpp
+    test_real_corpus.cpp
     test_train_laser.cpp
   LIBS ugvwatch_evaluation ZLIB::ZLIB ${OpenCV_LIBS})
 

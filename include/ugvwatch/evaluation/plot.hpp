@@ -24,6 +24,7 @@ struct DetPlot {
   double max_fpr = 1e-1;
   double min_miss = 1e-3;
   double max_miss = 1.0;
+  std::string x_label = "false positive rate";  // the x of DetPoint::false_positive_rate
   int width_px = 640;
   int height_px = 480;
 };

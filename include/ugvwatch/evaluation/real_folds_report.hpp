@@ -1,0 +1,21 @@
+// Tables and the DET plot of the run/time folds on real recordings (real_folds.hpp), as
+// `ugvwatch eval` and `ugvwatch train-laser --real-folds` print them and docs/evaluation.md shows.
+#pragma once
+
+#include <filesystem>
+#include <vector>
+
+#include "ugvwatch/evaluation/real_folds.hpp"
+#include "ugvwatch/evaluation/table.hpp"
+
+namespace ugvwatch::evaluation {
+
+// Per held-out block and overall: the recipe and threshold the inner folds chose, legs found and
+// false humans per empty-room scan; the paper's recipe beside it at the same threshold.
+[[nodiscard]] Table real_folds_table(const RealFoldsResult& result, double target_false_per_scan);
+// Every recipe on the inner folds over all blocks (the choice of the shipped model).
+[[nodiscard]] Table real_recipes_table(const RealFoldsResult& result, double target_false_per_scan);
+// Miss rate against false humans per scan, log-log, pooled over the held-out blocks.
+void write_real_det_plot(const std::filesystem::path& path, const RealFoldsResult& result);
+
+}  // namespace ugvwatch::evaluation
