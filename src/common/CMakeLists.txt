@@ -1,3 +1,3 @@
 ugvwatch_add_module(ugvwatch_common
-  SOURCES logging.cpp
+  SOURCES logging.cpp escape.cpp repeat_limiter.cpp
   PUBLIC_LIBS spdlog::spdlog fmt::fmt Threads::Threads)
