@@ -2,6 +2,7 @@
 
 #include <utility>
 
+#include "ugvwatch/common/escape.hpp"
 #include "ugvwatch/hokuyo/scip_codec.hpp"
 
 namespace ugvwatch::hokuyo {
@@ -43,9 +44,11 @@ std::string ScipHandshake::stop_command() const { return command_with_tag("QT", 
 ScipHandshake::Step ScipHandshake::on_reply(const ScipResponse& reply) {
   Step step;
   if (stage_ == Stage::streaming || reply.echo != pending_) return step;
+  // The status is the sensor's bytes: quoted only escaped (docs/reliability.md, "Logs").
   const auto& status = reply.status;
+  const auto shown = quoted(status);
   const auto refuse = [&](const char* what) {
-    step.failure = std::string(what) + " refused with status " + status + " (" +
+    step.failure = std::string(what) + " refused with status " + shown + " (" +
                    std::string(status_meaning(reply.command(), status)) + ")";
     return step;
   };
@@ -67,20 +70,20 @@ ScipHandshake::Step ScipHandshake::on_reply(const ScipResponse& reply) {
       step.send = issue(Stage::state);
       break;
     case Stage::state:
-      if (status != "00") step.warning = "II refused with status " + status;
+      if (status != "00") step.warning = "II refused with status " + shown;
       step.send = issue(Stage::tm_enter);
       break;
     case Stage::tm_enter:
       if (status == "00" || status == "02") {
         step.send = issue(Stage::tm_sample);
       } else {
-        step.warning = "TM0 refused with status " + status + ": device clock bootstraps from scan arrival times";
+        step.warning = "TM0 refused with status " + shown + ": device clock bootstraps from scan arrival times";
         step.send = issue(Stage::laser_on);
       }
       break;
     case Stage::tm_sample:
       if (status != "00") {
-        step.warning = "TM1 refused with status " + status;
+        step.warning = "TM1 refused with status " + shown;
         step.send = issue(Stage::tm_leave);
       } else if (++samples_taken_ < kTimeSyncSamples) {
         step.send = issue(Stage::tm_sample);
@@ -89,7 +92,7 @@ ScipHandshake::Step ScipHandshake::on_reply(const ScipResponse& reply) {
       }
       break;
     case Stage::tm_leave:
-      if (status != "00" && status != "03") step.warning = "TM2 refused with status " + status;
+      if (status != "00" && status != "03") step.warning = "TM2 refused with status " + shown;
       step.send = issue(Stage::laser_on);
       break;
     case Stage::laser_on:

@@ -2,7 +2,11 @@
 // not produced by our own encoder.
 #include <catch2/catch.hpp>
 
+#include <random>
+
+#include "support/log_text_checks.hpp"
 #include "ugvwatch/hokuyo/scan_decoder.hpp"
+#include "ugvwatch/hokuyo/scan_stream.hpp"
 #include "ugvwatch/hokuyo/scip_codec.hpp"
 #include "ugvwatch/hokuyo/scip_stream_parser.hpp"
 #include "ugvwatch/hokuyo/sensor_info.hpp"
@@ -192,4 +196,66 @@ TEST_CASE("status meanings are looked up per command", "[scip][codec]") {
   CHECK(status_meaning("BM", "02") == "laser is already on");
   CHECK(status_meaning("MD", "04") == "end step out of range");
   CHECK(status_meaning("MD", "55").find("hardware") != std::string_view::npos);
+}
+
+namespace {
+// The problems a ScanStream reports for `received`, after `sent` went out on the connection.
+std::vector<std::string> problems_of(std::string_view sent, std::string_view received) {
+  std::vector<std::string> problems;
+  ScanStream stream([](const ugvwatch::Scan&) {}, [&](std::string_view m) { problems.emplace_back(m); });
+  stream.on_connected(1, "test");
+  stream.on_sent(2, std::span<const char>(sent.data(), sent.size()));
+  stream.on_received(3, std::span<const char>(received.data(), received.size()));
+  return problems;
+}
+}  // namespace
+
+TEST_CASE("the sensor's bytes are quoted escaped and bounded in every problem reported",
+          "[scip][codec][logs]") {
+  // An echo that answers nothing, holding a terminal escape and a byte that is not UTF-8.
+  auto problems = problems_of("BM;a\n", "\x1b[2J\x82;a\n00P\n\n");
+  REQUIRE(problems.size() == 1);
+  CHECK(problems[0] == "reply '\\x1b[2J\\x82;a' answers no command sent on this connection");
+  // A status line that is not one.
+  problems = problems_of("BM;a\n", "BM;a\n0\x07\x07\x07\n\n");
+  REQUIRE(problems.size() == 1);
+  CHECK(problems[0] == "status line '0\\x07\\x07\\x07' has 4 characters");
+  // A PP reply with a line of garbage: quoted, and no longer than the limit.
+  problems = problems_of("PP\n", "PP\n00P\n" + std::string(200, '\xff') + "\n\n");
+  REQUIRE(problems.size() == 1);
+  CHECK(problems[0].find("\\xff\\xff") != std::string::npos);
+  CHECK(problems[0].find("(136 more)") != std::string::npos);
+}
+
+TEST_CASE("random garbage in a scan stream gives problem messages fit for a log line", "[scip][codec][logs]") {
+  // A streaming request and its replies, with random bytes (0..255, newlines included) spliced
+  // in anywhere: in echoes, status lines, data lines and between replies.
+  const std::string sent = "PP;t\nMD0000000201000;t\n";
+  const std::string pp =
+      "PP;t\n00P\nMODL:UTM-30LX-EW;I\nDMIN:23;7\nDMAX:60000;J\nARES:1440;^\nAMIN:0;?\nAMAX:1080;Z\nAFRT:540;0\n"
+      "SCAN:2400;U\n\n";
+  const std::string scan = "MD0000000201000;t\n99b\nm2@0?\n1Dh0CB00Fh\n\n";
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> byte(0, 255);
+  std::uniform_int_distribution<int> length(1, 40);
+  std::size_t reported = 0;
+  for (int round = 0; round < 300; ++round) {
+    std::string received = pp;
+    for (int k = 0; k < 20; ++k) {
+      std::string reply = scan;
+      std::uniform_int_distribution<std::size_t> where(0, reply.size());
+      std::string garbage(static_cast<std::size_t>(length(rng)), '\0');
+      for (auto& c : garbage) c = static_cast<char>(byte(rng));
+      reply.insert(where(rng), garbage);
+      received += reply;
+    }
+    for (const auto& problem : problems_of(sent, received)) {
+      ++reported;
+      INFO("round " << round);
+      REQUIRE_FALSE(ugvwatch::testing::first_unfit_byte(problem).has_value());
+      REQUIRE(problem.find('\n') == std::string::npos);  // one problem, one line
+      REQUIRE(problem.size() < 400);
+    }
+  }
+  CHECK(reported > 1000);  // the garbage was seen, and reported
 }
