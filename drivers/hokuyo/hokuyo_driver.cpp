@@ -12,6 +12,7 @@
 
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/common/logging.hpp"
+#include "ugvwatch/common/repeat_limiter.hpp"
 #include "ugvwatch/hokuyo/scan_stream.hpp"
 #include "ugvwatch/hokuyo/scip_handshake.hpp"
 
@@ -38,7 +39,7 @@ class HokuyoDriver::Session {
         scan_timer_(io_),
         retry_timer_(io_),
         stream_([this](const Scan& scan) { deliver(scan); },
-                [this](std::string_view message) { spdlog::warn("laser {}: {}", address_, message); }) {
+                [this](std::string_view message) { report_problem(message); }) {
     address_ = options_.host + ":" + std::to_string(options_.port);
     stream_.set_reply_observer([this](const ScipResponse& reply) { advance_handshake(reply); });
   }
@@ -67,6 +68,13 @@ class HokuyoDriver::Session {
   }
 
  private:
+  // A garbled stream reports a problem per reply, up to the scan rate: the first is logged at
+  // once, then one line per interval with the count of the others; every one is still counted
+  // (docs/reliability.md, "Logs"). The messages quote the sensor's bytes only escaped.
+  void report_problem(std::string_view message) {
+    if (problem_log_.admit(monotonic_ns())) spdlog::warn("laser {}: {}{}", address_, message, problem_log_.note());
+  }
+
   void set_state(SensorState s, std::string_view reason) {
     if (state_.exchange(s) != s && on_state_) on_state_(s, reason);
   }
@@ -255,6 +263,7 @@ class HokuyoDriver::Session {
   asio::steady_timer retry_timer_;
   std::thread thread_;
 
+  RepeatLimiter problem_log_;
   ScanStream stream_;
   std::optional<ScipHandshake> handshake_;
   std::array<char, 16384> buffer_{};

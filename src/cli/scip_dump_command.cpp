@@ -8,6 +8,7 @@
 #include "interrupt.hpp"
 #include "subcommands.hpp"
 #include "ugvwatch/common/clock.hpp"
+#include "ugvwatch/common/repeat_limiter.hpp"
 #include "ugvwatch/hokuyo/hokuyo_driver.hpp"
 #include "ugvwatch/pipeline/spsc_pool_queue.hpp"
 #include "ugvwatch/replay/laser_replay.hpp"
@@ -104,6 +105,7 @@ int run(const Options& o) {
 
   std::uint64_t printed = 0;
   std::uint64_t reported_drops = 0;
+  RepeatLimiter drops_log;
   std::string line;
   auto last_scan = monotonic_ns();
   const auto limit_ns = static_cast<std::int64_t>(o.silence_limit_s * 1e9);
@@ -119,8 +121,10 @@ int run(const Options& o) {
       status = 1;
       break;
     }
+    // A garbled stream drops scans at up to the scan rate: the running total is reported when it
+    // first grows, then at most once per interval (docs/reliability.md, "Logs").
     const auto drops = driver.counters().dropped_scans + overflow.load();
-    if (drops != reported_drops) {
+    if (drops != reported_drops && drops_log.admit(monotonic_ns())) {
       std::cerr << "scip-dump: dropped scans: " << drops << "\n";
       reported_drops = drops;
     }

@@ -96,8 +96,9 @@ void AlarmSink::on_cycle(const pipeline::CycleResult& result) {
   const auto sent = publisher_.publish(message_);
   if (sent.ok()) {
     ++datagrams_;
-  } else {
-    spdlog::error("detection datagram not sent: {}", sent.error().message);
+  } else if (not_sent_log_.admit(monotonic_ns())) {
+    // Once per cycle while it lasts: rate-limited (docs/reliability.md, "Logs").
+    spdlog::error("detection datagram not sent: {}{}", sent.error().message, not_sent_log_.note());
   }
 }
 

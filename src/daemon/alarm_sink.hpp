@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "odometry_input.hpp"
+#include "ugvwatch/common/repeat_limiter.hpp"
 #include "ugvwatch/config/config.hpp"
 #include "ugvwatch/output/alarm_publisher.hpp"
 #include "ugvwatch/pipeline/cycle.hpp"
@@ -49,6 +50,7 @@ class AlarmSink final : public pipeline::CycleSink {
   std::int64_t next_heartbeat_ns_ = 0;
   output::HeartbeatMessage heartbeat_;
   std::uint64_t datagrams_ = 0;
+  RepeatLimiter not_sent_log_;
   std::optional<tracking::Tracker> tracker_;
   std::vector<tracking::Detection> tracked_humans_;
   const OdometryInput* odometry_ = nullptr;

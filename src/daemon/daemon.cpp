@@ -13,6 +13,7 @@
 #include "ugvwatch/vision/svm_model.hpp"
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/common/logging.hpp"
+#include "ugvwatch/common/repeat_limiter.hpp"
 #include "ugvwatch/config/changes.hpp"
 #include "ugvwatch/config/load.hpp"
 #include "ugvwatch/daemon/service_notifier.hpp"
@@ -81,6 +82,7 @@ struct Daemon::Components {
   std::unique_ptr<OdometryInput> odometry;  // before the sink, which reads it, so it is destroyed after
   std::mutex publisher_mutex;
   std::unique_ptr<output::AlarmPublisher> publisher;
+  RepeatLimiter heartbeat_not_sent_log;  // docs/reliability.md, "Logs"
   std::unique_ptr<AlarmSink> sink;
   std::unique_ptr<pipeline::Pipeline> pipeline;
 
@@ -344,8 +346,8 @@ void Daemon::tick(Components& c) {
     c.next_heartbeat_mono_ns = now + static_cast<std::int64_t>(1e9 / c.config.alarm.heartbeat_hz);
     std::lock_guard lock(c.publisher_mutex);
     c.fill_heartbeat(c.heartbeat, now, false);
-    if (const auto sent = c.publisher->publish(c.heartbeat); !sent.ok()) {
-      spdlog::error("heartbeat not sent: {}", sent.error().message);
+    if (const auto sent = c.publisher->publish(c.heartbeat); !sent.ok() && c.heartbeat_not_sent_log.admit(now)) {
+      spdlog::error("heartbeat not sent: {}{}", sent.error().message, c.heartbeat_not_sent_log.note());
     }
   }
   const auto stats = c.pipeline->stats();

@@ -12,6 +12,8 @@
 
 #include "background_resolver.hpp"
 #include "ugvwatch/common/clock.hpp"
+#include "ugvwatch/common/logging.hpp"
+#include "ugvwatch/common/repeat_limiter.hpp"
 #include "ugvwatch/output/network_interface.hpp"
 #include "ugvwatch/common/unique_fd.hpp"
 
@@ -114,6 +116,7 @@ class UdpSender::Impl {
   FamilySocket ipv6;
   std::vector<Destination> destinations;
   std::vector<DestinationStats> stats;
+  std::vector<RepeatLimiter> error_logs;  // one per destination
   std::uint64_t total_errors = 0;
   detail::BackgroundResolver resolver;
   std::vector<std::pair<std::size_t, Resolution>> answers;
@@ -127,13 +130,20 @@ class UdpSender::Impl {
   FamilySocket& socket_for(int family) { return family == AF_INET ? ipv4 : ipv6; }
 
   void record_error(std::size_t index, std::string_view message) {
-    count_error(index);
     stats[index].last_error.assign(message);  // same text again: the buffer is reused, nothing allocated
+    count_error(index);
   }
 
+  // A destination that fails fails every datagram, 40 a second: each is counted, the first is
+  // logged at once and then one line per interval per destination, so that one failing
+  // destination neither floods the log nor hides another's (docs/reliability.md, "Logs").
   void count_error(std::size_t index) {
     ++stats[index].errors;
     ++total_errors;
+    auto& log = error_logs[index];
+    if (log.admit(monotonic_ns()))
+      spdlog::warn("alarm destination {}: datagram not delivered: {}{}", stats[index].destination,
+                   stats[index].last_error, log.note());
   }
 
   // Takes the first address that has a socket of its family.
@@ -280,6 +290,7 @@ Result<std::unique_ptr<UdpSender>> UdpSender::open(UdpSenderOptions options) {
       return Error{configured.to_string() + ": " + impl->socket_for(family).unavailable};
     impl->destinations.push_back({configured, std::nullopt, 0, false});
     impl->stats.push_back({configured.to_string(), "", 0, 0, ""});
+    impl->error_logs.emplace_back();
   }
   // Names are looked up once here, so the first datagrams already reach them; a failure is retried
   // in the background.
