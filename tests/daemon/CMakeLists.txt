@@ -10,3 +10,9 @@ ugvwatch_test(test_daemon_gige SOURCES test_daemon_gige.cpp
   RESOURCE_LOCK gige_loopback)
 # A cache of its own: the two binaries may run at the same time and each writes its cache once.
 target_compile_definitions(test_daemon_gige PRIVATE UGVWATCH_TEST_CACHE="${CMAKE_CURRENT_BINARY_DIR}/cache-gige")
+# The processes' logs under hostile input: ugvwatchd and the ugvwatch CLI (sim, scip-dump) as built.
+ugvwatch_test(test_daemon_logs SOURCES test_daemon_logs.cpp
+  LIBS ugvwatch_daemon ugvwatch_output TIMEOUT 180)
+target_compile_definitions(test_daemon_logs PRIVATE UGVWATCH_DAEMON_PATH="$<TARGET_FILE:ugvwatchd>"
+  UGVWATCH_CLI_PATH="$<TARGET_FILE:ugvwatch>")
+add_dependencies(test_daemon_logs ugvwatchd ugvwatch)

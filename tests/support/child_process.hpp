@@ -63,6 +63,22 @@ class ChildProcess {
     return true;
   }
 
+  // Reads until stdout contains `text` or the timeout passes; true if it appeared.
+  bool wait_for_stdout(const std::string& text, std::chrono::milliseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (stdout_.find(text) == std::string::npos) {
+      if (!pump(deadline)) return stdout_.find(text) != std::string::npos;
+    }
+    return true;
+  }
+
+  // Reads what has arrived until `duration` passed (the child goes on running).
+  void read_for(std::chrono::milliseconds duration) {
+    const auto deadline = std::chrono::steady_clock::now() + duration;
+    while (pump(deadline)) {
+    }
+  }
+
   // Reads all output until the child closes it and exits; its exit code, or -1 on timeout
   // (then it is killed) or when it died of a signal.
   int finish(std::chrono::milliseconds timeout) {
