@@ -7,6 +7,8 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "ugvwatch/common/escape.hpp"
+
 namespace ugvwatch::output {
 namespace {
 
@@ -21,13 +23,10 @@ struct Rejection {
   throw Rejection{{std::move(field), std::move(problem)}};
 }
 
-// Text from the datagram shown in a message: printable ASCII only, so garbage cannot mess up a
-// terminal, and short.
+// Text from the datagram shown in a message: escaped, so garbage cannot mess up a terminal or a
+// log line, and short (docs/reliability.md, "Logs").
 std::string printable(std::string_view text) {
-  std::string out;
-  for (const char c : text.substr(0, 40)) out.push_back(c >= 0x20 && c < 0x7f ? c : '?');
-  if (text.size() > 40) out += "...";
-  return out;
+  return escape_bytes(text, 40);
 }
 
 // One JSON object and the path of its fields in messages ("humans[2]").
@@ -231,9 +230,8 @@ Result<AlarmMessage, ParseError> parse_datagram(std::string_view datagram) {
       std::string_view detail = e.what();
       if (const auto bracket = detail.find("] "); bracket != std::string_view::npos)
         detail.remove_prefix(bracket + 2);
-      std::string text;
-      for (const char c : detail) text.push_back(c >= 0x20 && c < 0x7f ? c : '?');
-      return ParseError{"datagram", "not JSON (" + text + ")"};
+      // It quotes the datagram's last token as it came.
+      return ParseError{"datagram", "not JSON (" + escape_bytes(detail, 200) + ")"};
     }
     return parse_object(root);
   } catch (const Rejection& r) {

@@ -5,15 +5,13 @@
 #include <ctime>
 #include <iterator>
 
+#include "ugvwatch/common/escape.hpp"
+
 namespace ugvwatch::output {
 namespace {
 
-std::string terminal_safe(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) out.push_back(static_cast<unsigned char>(c) < 0x20 || c == 0x7f ? '?' : c);
-  return out;
-}
+// The node name is the sender's: escaped, as everything untrusted that is shown (docs/reliability.md, "Logs").
+std::string terminal_safe(std::string_view text) { return escape_bytes(text); }
 
 std::string detection_line(const DetectionMessage& m) {
   std::string line =

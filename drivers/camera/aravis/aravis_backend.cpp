@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "frame_timing.hpp"
+#include "ugvwatch/common/escape.hpp"
 #include "gvcp_probe.hpp"
 #include "ugvwatch/camera/mono8_converter.hpp"
 #include "ugvwatch/common/clock.hpp"
@@ -30,7 +31,8 @@ std::string describe(const std::string& id) {
 
 // Takes the message of a GError and frees it.
 std::string take_message(GError*& error) {
-  std::string message = error != nullptr && error->message != nullptr ? error->message : "unknown error";
+  // The message may quote what the camera answered: escaped (docs/reliability.md, "Logs").
+  std::string message = error != nullptr && error->message != nullptr ? escape_bytes(error->message, 256) : "unknown error";
   g_clear_error(&error);
   return message;
 }
@@ -155,7 +157,7 @@ class Configurator {
       if (!failed(error, fmt::format("cannot set PixelFormat {}", name))) return;
     }
     const char* current = arv_camera_get_pixel_format_as_string(camera_, &error);
-    const std::string current_name = current != nullptr ? current : take_message(error);
+    const std::string current_name = current != nullptr ? escape_bytes(current) : take_message(error);
     warn(fmt::format("pixel format {} not offered; keeping {}", config::to_string(settings_.pixel_format),
                      current_name));
   }
@@ -425,7 +427,7 @@ class AravisBackend final : public CameraBackend {
 
     const char* device_id = arv_camera_get_device_id(camera, nullptr);
     const std::string label =
-        id.empty() ? fmt::format("'{}'", device_id != nullptr ? device_id : "?") : describe(id);
+        id.empty() ? quoted(device_id != nullptr ? device_id : "?") : describe(id);
     Configurator(camera, settings_, label).apply();
 
     double fps = settings_.fps;

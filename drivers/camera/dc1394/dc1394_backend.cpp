@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "frame_timing.hpp"
+#include "ugvwatch/common/escape.hpp"
 #include "ugvwatch/camera/mono8_converter.hpp"
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/common/logging.hpp"
@@ -124,8 +125,9 @@ class Dc1394OpenCamera final : public OpenCamera {
     if (!guid) return fmt::format("{} ({} IIDC camera(s) on the bus)", not_found, count);
     camera_ = dc1394_camera_new(context_, *guid);
     if (camera_ == nullptr) return fmt::format("dc1394: camera {:016x} found but cannot be opened", *guid);
-    label_ = fmt::format("{:016x} ({} {})", *guid, camera_->vendor ? camera_->vendor : "?",
-                         camera_->model ? camera_->model : "?");
+    // Vendor and model are the camera's strings: escaped for the log lines that carry the label.
+    label_ = fmt::format("{:016x} ({} {})", *guid, escape_bytes(camera_->vendor ? camera_->vendor : "?"),
+                         escape_bytes(camera_->model ? camera_->model : "?"));
 
     // A camera left streaming by a crashed process must be stopped before it is set up.
     dc1394_video_set_transmission(camera_, DC1394_OFF);

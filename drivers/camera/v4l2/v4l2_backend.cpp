@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "frame_timing.hpp"
+#include "ugvwatch/common/escape.hpp"
 #include "ugvwatch/camera/mono8_converter.hpp"
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/common/logging.hpp"
@@ -98,7 +99,7 @@ class V4l2OpenCamera final : public OpenCamera {
     if (xioctl(fd_, VIDIOC_QUERYCAP, &cap) < 0) {
       return fmt::format("v4l2: '{}' is not a V4L2 device (VIDIOC_QUERYCAP: {})", path_, errno_text());
     }
-    card_ = reinterpret_cast<const char*>(cap.card);
+    card_ = escape_bytes(reinterpret_cast<const char*>(cap.card));  // the driver's string, logged
     const std::uint32_t caps =
         (cap.capabilities & V4L2_CAP_DEVICE_CAPS) != 0 ? cap.device_caps : cap.capabilities;
     if ((caps & V4L2_CAP_VIDEO_CAPTURE) == 0 || (caps & V4L2_CAP_STREAMING) == 0) {
