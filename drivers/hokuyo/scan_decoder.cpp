@@ -50,7 +50,7 @@ std::string decode_scan(const ScipResponse& reply, const ScanRequest& request, D
   const auto stamp = verify_data_line(reply.lines[0]);
   // The checksum does not cover the alphabet: a valid sum over characters outside it is possible.
   const auto timestamp = stamp && stamp->size() == 4 ? decode_value(*stamp) : std::nullopt;
-  if (!timestamp) return "bad timestamp line " + quoted(reply.lines[0]);
+  if (!timestamp) return "bad timestamp line " + quote_bytes(reply.lines[0]);
   out.timestamp_ms = *timestamp;
 
   const int width = request.encoding_width();

@@ -101,13 +101,13 @@ void ScanStream::handle_reply(const ScipResponse& reply) {
   if (!sent_ns) {
     ++counters_.unsolicited;
     if (is_scan_command(reply.command()) || streaming()) ++counters_.dropped_scans;
-    problem("reply " + quoted(reply.echo, 24) + " answers no command sent on this connection");
+    problem("reply " + quote_bytes(reply.echo, 24) + " answers no command sent on this connection");
     return;
   }
   const auto command = reply.command();
   if (reply.status != "00" && reply.status != "99" && command != "SC") {
     ++counters_.sensor_errors;
-    problem("sensor answered " + quoted(reply.echo_body()) + " with status " + quoted(reply.status) + ": " +
+    problem("sensor answered " + quote_bytes(reply.echo_body()) + " with status " + quote_bytes(reply.status) + ": " +
             std::string(status_meaning(command, reply.status)));
   }
   if (command == "QT" || command == "RS") {
@@ -141,7 +141,7 @@ void ScanStream::handle_time_reply(const ScipResponse& reply, std::int64_t sent_
     const auto stamp = verify_data_line(reply.lines[0]);
     const auto device_ms = stamp && stamp->size() == 4 ? decode_value(*stamp) : std::nullopt;
     if (!device_ms) {
-      problem("TM1 reply has a bad time line " + quoted(reply.lines[0]));
+      problem("TM1 reply has a bad time line " + quote_bytes(reply.lines[0]));
       return;
     }
     clock_.add_sync_sample(sent_ns, reply.received_ns, *device_ms);
@@ -160,7 +160,7 @@ void ScanStream::handle_scan_reply(const ScipResponse& reply) {
   const auto request = parse_scan_echo(reply.echo_body());
   if (!request) {
     ++counters_.dropped_scans;
-    problem("scan echo " + quoted(reply.echo) + " is malformed");
+    problem("scan echo " + quote_bytes(reply.echo) + " is malformed");
     return;
   }
   if (!parameters_) {

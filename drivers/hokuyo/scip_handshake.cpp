@@ -46,7 +46,7 @@ ScipHandshake::Step ScipHandshake::on_reply(const ScipResponse& reply) {
   if (stage_ == Stage::streaming || reply.echo != pending_) return step;
   // The status is the sensor's bytes: quoted only escaped (docs/reliability.md, "Logs").
   const auto& status = reply.status;
-  const auto shown = quoted(status);
+  const auto shown = quote_bytes(status);
   const auto refuse = [&](const char* what) {
     step.failure = std::string(what) + " refused with status " + shown + " (" +
                    std::string(status_meaning(reply.command(), status)) + ")";

@@ -71,14 +71,14 @@ void ScipStreamParser::end_line(std::int64_t received_ns) {
     if (line_.size() == 3) {
       if (scip_checksum(std::string_view(line_).substr(0, 2)) != line_[2] && !reply_poisoned_) {
         reply_poisoned_ = true;
-        poison_reason_ = "bad checksum on status line " + quoted(line_);
+        poison_reason_ = "bad checksum on status line " + quote_bytes(line_);
       }
       reply_.status.assign(line_, 0, 2);
     } else if (line_.size() <= 2) {
       reply_.status.assign(line_);
     } else if (!reply_poisoned_) {
       reply_poisoned_ = true;
-      poison_reason_ = "status line " + quoted(line_, 16) + " has " + std::to_string(line_.size()) +
+      poison_reason_ = "status line " + quote_bytes(line_, 16) + " has " + std::to_string(line_.size()) +
                        " characters";
     }
   } else {
@@ -100,9 +100,9 @@ void ScipStreamParser::end_reply(std::int64_t received_ns) {
   if (reply_poisoned_) {
     drop(poison_reason_);
   } else if (lines_in_reply_ < 2) {
-    drop("reply " + quoted(reply_.echo, 20) + " has no status line");
+    drop("reply " + quote_bytes(reply_.echo, 20) + " has no status line");
   } else if (reply_.echo.size() < 2) {
-    drop("reply echo " + quoted(reply_.echo) + " is too short to name a command");
+    drop("reply echo " + quote_bytes(reply_.echo) + " is too short to name a command");
   } else {
     reply_.received_ns = received_ns;
     ++counters_.replies;

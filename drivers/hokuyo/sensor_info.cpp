@@ -24,12 +24,12 @@ InfoParseResult parse_info_reply(const ScipResponse& reply) {
   for (const auto& line : reply.lines) {
     const auto body = verify_parameter_line(line);
     if (!body) {
-      result.error = "bad checksum or format in " + escape_bytes(reply.command()) + " line " + quoted(line);
+      result.error = "bad checksum or format in " + escape_bytes(reply.command()) + " line " + quote_bytes(line);
       return result;
     }
     const auto colon = body->find(':');
     if (colon == std::string_view::npos) {
-      result.error = escape_bytes(reply.command()) + " line " + quoted(line) + " has no ':'";
+      result.error = escape_bytes(reply.command()) + " line " + quote_bytes(line) + " has no ':'";
       return result;
     }
     result.fields.emplace(std::string(body->substr(0, colon)), std::string(body->substr(colon + 1)));
@@ -51,7 +51,7 @@ bool parse_number(const std::map<std::string, std::string>& fields, const char* 
   const auto& text = it->second;
   const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
   if (ec != std::errc() || ptr == text.data()) {
-    error = std::string("PP field ") + key + " is not a number: " + quoted(text);
+    error = std::string("PP field ") + key + " is not a number: " + quote_bytes(text);
     return false;
   }
   return true;

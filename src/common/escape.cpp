@@ -100,7 +100,7 @@ std::string escape_bytes(std::string_view bytes, std::size_t limit) {
   return out;
 }
 
-std::string quoted(std::string_view bytes, std::size_t limit) {
+std::string quote_bytes(std::string_view bytes, std::size_t limit) {
   std::string out = "'";
   append_escaped(out, bytes, limit);
   out.push_back('\'');

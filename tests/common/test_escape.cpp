@@ -52,7 +52,7 @@ TEST_CASE("escape_bytes: at most the limit of input bytes is shown, the rest cou
   CHECK(escape_bytes("\x01\x02\x03\x04", 2) == "\\x01\\x02\u2026(2 more)");
   // A character is never cut in two: the one that does not fit is counted with the rest.
   CHECK(escape_bytes("ab\xc3\xa9", 3) == "ab\u2026(2 more)");
-  CHECK(quoted("xyz", 2) == "'xy\u2026(1 more)'");
+  CHECK(quote_bytes("xyz", 2) == "'xy\u2026(1 more)'");
 }
 
 TEST_CASE("escape_bytes: random garbage always comes out fit for a log line", "[common][escape]") {

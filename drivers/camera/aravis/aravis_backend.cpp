@@ -427,7 +427,7 @@ class AravisBackend final : public CameraBackend {
 
     const char* device_id = arv_camera_get_device_id(camera, nullptr);
     const std::string label =
-        id.empty() ? quoted(device_id != nullptr ? device_id : "?") : describe(id);
+        id.empty() ? quote_bytes(device_id != nullptr ? device_id : "?") : describe(id);
     Configurator(camera, settings_, label).apply();
 
     double fps = settings_.fps;

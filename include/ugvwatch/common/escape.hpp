@@ -29,6 +29,6 @@ void append_escaped(std::string& out, std::string_view bytes, std::size_t limit 
 std::string escape_bytes(std::string_view bytes, std::size_t limit = kQuotedBytesLimit);
 
 // escape_bytes() between single quotes, the way messages quote what they were given.
-std::string quoted(std::string_view bytes, std::size_t limit = kQuotedBytesLimit);
+std::string quote_bytes(std::string_view bytes, std::size_t limit = kQuotedBytesLimit);
 
 }  // namespace ugvwatch
