@@ -9,6 +9,8 @@
 // Blank lines and lines starting with '#' are ignored.
 #include "ugvwatch/laser/model_io.hpp"
 
+#include "ugvwatch/common/escape.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -51,7 +53,7 @@ class LineParser {
     double v = 0.0;
     const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
     if (ec != std::errc{} || ptr != token.data() + token.size() || !std::isfinite(v)) {
-      fail(std::string(what) + ": expected a finite number, got '" + std::string(token) + "'");
+      fail(std::string(what) + ": expected a finite number, got " + quote_bytes(token));
     }
     return v;
   }
@@ -60,7 +62,7 @@ class LineParser {
     std::size_t v = 0;
     const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
     if (ec != std::errc{} || ptr != token.data() + token.size()) {
-      fail(std::string(what) + ": expected a non-negative integer, got '" + std::string(token) + "'");
+      fail(std::string(what) + ": expected a non-negative integer, got " + quote_bytes(token));
     }
     return v;
   }
@@ -100,7 +102,7 @@ class TreeParser {
       return;
     }
     if (kind != "split")
-      line_.fail("weak learner: expected 'leaf' or 'split', got '" + std::string(kind) + "'");
+      line_.fail("weak learner: expected 'leaf' or 'split', got " + quote_bytes(kind));
     const std::size_t feature = line_.count(next("a feature index"), "split feature");
     if (feature >= feature_limit_) {
       line_.fail("weak learner: split feature " + std::to_string(feature) + " is outside the feature set (" +
@@ -198,11 +200,11 @@ Model read_model(std::istream& in, std::string_view source_name) {
     if (tokens.empty() || tokens[0].front() == '#') continue;
     const std::string_view key = tokens[0];
     const auto once = [&](bool already) {
-      if (already) line.fail("'" + std::string(key) + "' given twice");
-      if (!learners.empty()) line.fail("'" + std::string(key) + "' after the first weak learner");
+      if (already) line.fail(quote_bytes(key) + " given twice");
+      if (!learners.empty()) line.fail(quote_bytes(key) + " after the first weak learner");
     };
     const auto single_value = [&]() {
-      if (tokens.size() != 2) line.fail("'" + std::string(key) + "' takes exactly one value");
+      if (tokens.size() != 2) line.fail(quote_bytes(key) + " takes exactly one value");
       return tokens[1];
     };
     if (key == "feature_set") {
@@ -248,14 +250,14 @@ Model read_model(std::istream& in, std::string_view source_name) {
         line.fail(e.what());
       }
     } else {
-      line.fail("unknown key '" + std::string(key) + "'");
+      line.fail("unknown key " + quote_bytes(key));
     }
   }
   if (in.bad()) throw ModelFileError(source, 0, "read error after line " + std::to_string(line_no));
   if (!magic_seen) throw ModelFileError(source, 0, "empty file, not a laser model");
   const auto missing = [&](const char* key) {
     throw ModelFileError(source, 0,
-                         "file ends after line " + std::to_string(line_no) + " without '" + key + "'");
+                         "file ends after line " + std::to_string(line_no) + " without " + quote_bytes(key));
   };
   if (!feature_set) missing("feature_set");
   if (!rounds) missing("rounds");

@@ -19,6 +19,7 @@
 #include <ostream>
 #include <vector>
 
+#include "ugvwatch/common/escape.hpp"
 #include "ugvwatch/vision/hog_classifier.hpp"
 
 namespace ugvwatch::vision {
@@ -76,18 +77,18 @@ class Reader {
     T v{};
     const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
     if (ec != std::errc{} || ptr != token.data() + token.size()) {
-      fail(std::string(what) + ": expected a number, got '" + std::string(token) + "'");
+      fail(std::string(what) + ": expected a number, got " + quote_bytes(token));
     }
     if constexpr (std::is_floating_point_v<T>) {
       if (!std::isfinite(v))
-        fail(std::string(what) + ": expected a finite number, got '" + std::string(token) + "'");
+        fail(std::string(what) + ": expected a finite number, got " + quote_bytes(token));
     }
     return v;
   }
 
   void expect_count(const std::vector<std::string_view>& tokens, std::size_t count) const {
     if (tokens.size() != count + 1) {
-      fail("'" + std::string(tokens.front()) + "' takes " + std::to_string(count) + " value" +
+      fail(quote_bytes(tokens.front()) + " takes " + std::to_string(count) + " value" +
            (count == 1 ? "" : "s") + ", got " + std::to_string(tokens.size() - 1));
     }
   }
@@ -127,11 +128,11 @@ SvmModel read_svm_model(std::istream& in, std::string_view source_name) {
   Reader reader(in, source_name);
   std::string first;
   const std::string magic = std::string(kVisionModelMagic) + " " + std::to_string(kVisionModelVersion);
-  if (!reader.raw_line(first)) reader.fail_file("empty file, expected '" + magic + "' on the first line");
+  if (!reader.raw_line(first)) reader.fail_file("empty file, expected " + quote_bytes(magic) + " on the first line");
   if (!first.empty() && first.back() == '\r') first.pop_back();
   const auto head = split_tokens(first);
   if (head.size() != 2 || head[0] != kVisionModelMagic)
-    reader.fail("not a vision model file: expected '" + magic + "', got '" + first + "'");
+    reader.fail("not a vision model file: expected " + quote_bytes(magic) + ", got " + quote_bytes(first));
   if (head[1] != std::to_string(kVisionModelVersion))
     reader.fail("unsupported vision model version '" + std::string(head[1]) + "' (this build reads " +
                 std::to_string(kVisionModelVersion) + ")");
@@ -146,9 +147,9 @@ SvmModel read_svm_model(std::istream& in, std::string_view source_name) {
     if (tokens.empty()) break;
     const std::string_view key = tokens.front();
     const auto once = [&](bool seen) {
-      if (seen) reader.fail("'" + std::string(key) + "' given twice");
+      if (seen) reader.fail(quote_bytes(key) + " given twice");
     };
-    if (end_seen) reader.fail("unexpected '" + std::string(key) + "' after 'end'");
+    if (end_seen) reader.fail("unexpected " + quote_bytes(key) + " after 'end'");
     if (key == "window") {
       once(window_seen);
       reader.expect_count(tokens, 2);
@@ -200,7 +201,7 @@ SvmModel read_svm_model(std::istream& in, std::string_view source_name) {
       reader.expect_count(tokens, 0);
       end_seen = true;
     } else {
-      reader.fail("unknown key '" + std::string(key) + "'");
+      reader.fail("unknown key " + quote_bytes(key));
     }
   }
   const auto require = [&](bool present, const char* what) {
