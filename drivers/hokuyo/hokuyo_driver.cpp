@@ -72,7 +72,8 @@ class HokuyoDriver::Session {
   // once, then one line per interval with the count of the others; every one is still counted
   // (docs/reliability.md, "Logs"). The messages quote the sensor's bytes only escaped.
   void report_problem(std::string_view message) {
-    if (problem_log_.admit(monotonic_ns())) spdlog::warn("laser {}: {}{}", address_, message, problem_log_.note());
+    if (problem_log_.admit(monotonic_ns()))
+      spdlog::warn("laser {}: {}{}", address_, message, problem_log_.note());
   }
 
   void set_state(SensorState s, std::string_view reason) {

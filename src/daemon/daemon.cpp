@@ -346,7 +346,8 @@ void Daemon::tick(Components& c) {
     c.next_heartbeat_mono_ns = now + static_cast<std::int64_t>(1e9 / c.config.alarm.heartbeat_hz);
     std::lock_guard lock(c.publisher_mutex);
     c.fill_heartbeat(c.heartbeat, now, false);
-    if (const auto sent = c.publisher->publish(c.heartbeat); !sent.ok() && c.heartbeat_not_sent_log.admit(now)) {
+    const auto sent = c.publisher->publish(c.heartbeat);
+    if (!sent.ok() && c.heartbeat_not_sent_log.admit(now)) {
       spdlog::error("heartbeat not sent: {}{}", sent.error().message, c.heartbeat_not_sent_log.note());
     }
   }

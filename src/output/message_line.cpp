@@ -10,7 +10,8 @@
 namespace ugvwatch::output {
 namespace {
 
-// The node name is the sender's: escaped, as everything untrusted that is shown (docs/reliability.md, "Logs").
+// The node name is the sender's: escaped, as everything untrusted that is shown
+// (docs/reliability.md, "Logs").
 std::string terminal_safe(std::string_view text) { return escape_bytes(text); }
 
 std::string detection_line(const DetectionMessage& m) {

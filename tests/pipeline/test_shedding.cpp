@@ -128,7 +128,8 @@ class CycleRecorder final : public pipeline::CycleSink {
 // that the camera stage ran for it, none that it was skipped.
 class CameraSeesAll final : public pipeline::CameraStage {
  public:
-  void classify(const Frame&, std::span<const laser::LaserDetection>, std::span<std::optional<double>> p_camera) override {
+  void classify(const Frame&, std::span<const laser::LaserDetection>,
+                std::span<std::optional<double>> p_camera) override {
     for (auto& p : p_camera) p = 0.75;
   }
 };

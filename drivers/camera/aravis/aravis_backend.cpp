@@ -32,7 +32,8 @@ std::string describe(const std::string& id) {
 // Takes the message of a GError and frees it.
 std::string take_message(GError*& error) {
   // The message may quote what the camera answered: escaped (docs/reliability.md, "Logs").
-  std::string message = error != nullptr && error->message != nullptr ? escape_bytes(error->message, 256) : "unknown error";
+  std::string message =
+      error != nullptr && error->message != nullptr ? escape_bytes(error->message, 256) : "unknown error";
   g_clear_error(&error);
   return message;
 }

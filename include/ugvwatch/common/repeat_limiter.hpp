@@ -15,7 +15,8 @@ inline constexpr std::chrono::seconds kRepeatedWarningInterval{10};
 
 class RepeatLimiter {
  public:
-  explicit RepeatLimiter(std::chrono::nanoseconds interval = kRepeatedWarningInterval) : interval_ns_(interval.count()) {}
+  explicit RepeatLimiter(std::chrono::nanoseconds interval = kRepeatedWarningInterval)
+      : interval_ns_(interval.count()) {}
 
   // Counts one occurrence at `now_ns` (a monotonic clock); true if it is to be logged now, with
   // note() appended to its line.
