@@ -1,7 +1,8 @@
 // The laser module on a 1081-reading UTM-30LX-EW scan of a room with people, poles and a box:
 // segmentation alone, all 63 features of every cluster, and the whole detector (segment, the
 // features the model reads, boosted score, Platt probability). Goal: <= 0.5 ms per scan on one core.
-// Also the training time of Real AdaBoost on 100k samples x 63 features.
+// Also the training time of Real AdaBoost on 100k samples x 63 features, and the shipped model on
+// the densest scan of the real development recordings.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -11,7 +12,13 @@
 #include <random>
 #include <vector>
 
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "ugvwatch/evaluation/real_scans.hpp"
 #include "ugvwatch/laser/laser_detector.hpp"
+#include "ugvwatch/laser/model_io.hpp"
 #include "ugvwatch/laser/training.hpp"
 
 namespace {
@@ -203,3 +210,55 @@ BENCHMARK(BM_Train100kx63)->Unit(benchmark::kSecond)->Iterations(1);
 }  // namespace
 
 
+
+namespace {
+
+// The densest scan (most clusters) of the real development recordings, with the shipped model:
+// the laser module's cost where it is highest on real data (docs/benchmarks.md).
+struct DensestRealScan {
+  std::optional<Scan> scan;
+  std::string error;
+};
+
+DensestRealScan densest_real_scan() {
+  DensestRealScan out;
+  const auto dir = evaluation::real_laser_dir(std::filesystem::path(UGVWATCH_SOURCE_DIR) / ".." / "shared" / "data" /
+                                              "real-laser");
+  if (!dir) {
+    out.error = "real recordings not found (UGVWATCH_REAL_LASER_DIR)";
+    return out;
+  }
+  Segmenter segmenter;
+  std::size_t most = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(*dir)) {
+    if (entry.path().filename().string().find(".jsonl") == std::string::npos) continue;
+    for (const auto& s : evaluation::read_real_scans(entry.path()).scans) {
+      const auto clusters = segmenter.segment(s.scan).size();
+      if (clusters > most) {
+        most = clusters;
+        out.scan = s.scan;
+      }
+    }
+  }
+  if (!out.scan) out.error = "no scans in " + dir->string();
+  return out;
+}
+
+void BM_DetectDensestRealScan(benchmark::State& state) {
+  static const DensestRealScan real = densest_real_scan();
+  if (!real.scan) {
+    state.SkipWithError(real.error.c_str());
+    return;
+  }
+  LaserDetector detector(load_model(std::filesystem::path(UGVWATCH_SOURCE_DIR) / "models" / "laser-model.txt"));
+  std::vector<LaserDetection> detections;
+  for (auto _ : state) {
+    detector.detect(*real.scan, detections);
+    benchmark::DoNotOptimize(detections.data());
+  }
+  state.counters["clusters"] = static_cast<double>(detections.size());
+  state.counters["rounds"] = static_cast<double>(detector.model().classifier().learners().size());
+}
+BENCHMARK(BM_DetectDensestRealScan)->Unit(benchmark::kMicrosecond);
+
+}  // namespace

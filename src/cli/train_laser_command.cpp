@@ -3,6 +3,7 @@
 // the final model.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +18,7 @@
 #include "ugvwatch/evaluation/real_folds.hpp"
 #include "ugvwatch/evaluation/real_folds_report.hpp"
 #include "ugvwatch/evaluation/real_scans.hpp"
+#include "ugvwatch/evaluation/site_negatives.hpp"
 #include "ugvwatch/wiring/laser_options.hpp"
 #include "ugvwatch/evaluation/training_scenes.hpp"
 #include "ugvwatch/laser/model_io.hpp"
@@ -54,6 +56,7 @@ struct Options {
   std::vector<std::string> recipes{"0:20:2", "1:20:2", "1:60:4", "3:60:4", "1:150:4", "1:150:8"};
   double target_false_per_scan = 0.05;
   std::string report;                    // with --real-folds: where the tables go (Markdown, CSV)
+  std::vector<std::string> site_negatives;  // recordings of a site with nobody in view
   std::string out;
 };
 
@@ -83,6 +86,7 @@ std::string command_line(const Options& o) {
     out << " --real-folds " << o.real_folds << " --recipes " << joined(o.recipes) << " --target-false-per-scan "
         << o.target_false_per_scan;
   }
+  for (const auto& d : o.site_negatives) out << " --site-negatives " << std::filesystem::path(d).filename().string();
   if (!o.labels.empty()) out << " --labels " << o.labels;
   if (!o.recording.empty()) out << " --recording " << o.recording;
   for (const auto& r : o.real_scans) out << " --real-scans " << r;
@@ -187,6 +191,45 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
   if (!out) throw std::runtime_error(path.string() + ": cannot write");
 }
 
+// A site's "empty" recording: its fixed clutter as negatives, at most kSiteScans scans of it spread
+// over the recording (a standing vehicle's scans repeat one another), what moved left out and reported.
+constexpr std::size_t kSiteScans = 300;
+std::optional<ev::SiteNegatives> load_site_negatives(const std::string& dir, const laser::SegmentationParams& segmentation,
+                                                     std::uint32_t run) {
+  auto replay = replay::LaserReplay::open(dir);
+  if (!replay) {
+    std::cerr << "ugvwatch train-laser: --site-negatives " << dir << ": " << replay.error().message << "\n";
+    return std::nullopt;
+  }
+  std::vector<Scan> all;
+  while (const Scan* scan = replay.value().next_scan()) all.push_back(*scan);
+  if (all.empty()) {
+    std::cerr << "ugvwatch train-laser: --site-negatives " << dir << ": the recording holds no scans\n";
+    return std::nullopt;
+  }
+  // The clutter map sees every scan; the negatives are taken from an even subset.
+  auto mined = ev::mine_site_negatives(all, segmentation, {}, run);
+  ev::SiteNegatives kept;
+  kept.scans = mined.scans;
+  kept.clusters = mined.clusters;
+  kept.left_out = mined.left_out;
+  const std::size_t step = std::max<std::size_t>(1, all.size() / kSiteScans);
+  for (std::size_t i = 0; i < mined.negatives.size(); ++i) {
+    if (mined.negatives.origins()[i].scan % step != 0) continue;
+    kept.negatives.add(mined.negatives.basis(i), mined.negatives.distance_m(i), -1, mined.negatives.origins()[i]);
+  }
+  progress(fmt::format("site {}: {} scans, {} clusters: {} fixed clutter ({} kept as negatives, every {} scan), {} "
+                       "left out because they moved or were seldom there",
+                       dir, kept.scans, kept.clusters, mined.negatives.size(), kept.negatives.size(),
+                       step == 1 ? std::string("") : std::to_string(step) + "th", kept.left_out));
+  if (kept.left_out > kept.clusters / 10) {
+    std::cerr << "ugvwatch train-laser: --site-negatives " << dir << ": " << kept.left_out << " of " << kept.clusters
+              << " clusters moved: was someone in view, or did the vehicle drive? (record it standing, nobody in "
+                 "view)\n";
+  }
+  return kept;
+}
+
 // --real-dir: the simulated runs and the real development set; with --real-folds the recipe and
 // threshold are chosen by nested run/time folds first (docs/evaluation.md, "Real scans").
 int run_with_real(const Options& o, const ev::LaserTrainingPlan& plan) {
@@ -234,8 +277,18 @@ int run_with_real(const Options& o, const ev::LaserTrainingPlan& plan) {
                                                                         static_cast<double>(real.size())
                                                                   : 0.0);
   }
-  progress(fmt::format("training {} on {} simulated and {} real clusters", recipe.name(), simulated.size(), real.size()));
-  const laser::Model model = ev::train_recipe(simulated, real, recipe, plan.feature_set, plan.seed);
+  ev::LaserDataset training = real;
+  for (std::size_t i = 0; i < o.site_negatives.size(); ++i) {
+    auto site = load_site_negatives(o.site_negatives[i], plan.segmentation, static_cast<std::uint32_t>(i));
+    if (!site) return 1;
+    training.append(site->negatives, 1u << 24);
+  }
+  progress(fmt::format("training {} on {} simulated and {} real clusters", recipe.name(), simulated.size(),
+                       training.size()));
+  // The simulated share is counted against the development set, so that site negatives add to it.
+  if (training.size() > real.size() && real.size() > 0)
+    recipe.sim_per_real *= static_cast<double>(real.size()) / static_cast<double>(training.size());
+  const laser::Model model = ev::train_recipe(simulated, training, recipe, plan.feature_set, plan.seed);
   std::string command = command_line(o);
   command += "\n# recipe: " + recipe.name();
   if (threshold) command += fmt::format("\n# operating point (nested time folds): laser_model.threshold = {:.3f}", *threshold);
@@ -286,8 +339,8 @@ int run(const Options& o) {
       return 1;
     }
   }
-  if (o.real_folds > 0 || o.sim_per_real) {
-    std::cerr << "ugvwatch train-laser: --real-folds and --sim-per-real need --real-dir\n";
+  if (o.real_folds > 0 || o.sim_per_real || !o.site_negatives.empty()) {
+    std::cerr << "ugvwatch train-laser: --real-folds, --sim-per-real and --site-negatives need --real-dir\n";
     return 2;
   }
   try {
@@ -398,6 +451,10 @@ Runner add_train_laser(CLI::App& app) {
                   "with --real-folds: the operating point, false humans per empty-room scan")
       ->check(CLI::Range(0.0, 10.0))
       ->capture_default_str();
+  sub->add_option("--site-negatives", o->site_negatives,
+                  "with --real-dir: recordings of a site with nobody in view (ugvwatch record); its fixed clutter "
+                  "becomes negatives, what moves is left out (README, Deploying at a new site)")
+      ->check(CLI::ExistingDirectory);
   sub->add_option("--report", o->report, "with --real-folds: directory for the tables (Markdown, CSV) and DET plot");
   sub->add_option("--out", o->out, "model file to write")->required();
   return [o] { return run(*o); };

@@ -9,6 +9,7 @@ ugvwatch_add_module(ugvwatch_evaluation
     json_lines.cpp
     real_scans.cpp
     static_clutter.cpp
+    site_negatives.cpp
     real_corpus.cpp
     real_folds.cpp
     real_folds_report.cpp

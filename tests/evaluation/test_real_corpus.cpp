@@ -13,6 +13,7 @@
 #include "ugvwatch/evaluation/real_corpus.hpp"
 #include "ugvwatch/evaluation/real_folds.hpp"
 #include "ugvwatch/evaluation/real_scans.hpp"
+#include "ugvwatch/evaluation/site_negatives.hpp"
 #include "ugvwatch/evaluation/static_clutter.hpp"
 
 namespace ev = ugvwatch::evaluation;
@@ -189,4 +190,25 @@ TEST_CASE("real folds: no held-out block is ever trained on, and training is det
   }
   // The paper's recipe is compared too, at its own threshold.
   CHECK(a.all_blocks.size() == 2);
+}
+
+TEST_CASE("site negatives: fixed clutter of an empty minute is mined, someone walking through is left out",
+          "[evaluation][real]") {
+  // A standing vehicle: a post and a wall that are always there, a person crossing the view.
+  std::vector<ugvwatch::Scan> scans;
+  for (int k = 0; k < 50; ++k) {
+    const auto file_line = scan_line(10.0 + k * 0.1, {{1.5, 1.0}, {2.0, -1.5 + 3.0 * k / 50.0}}, false);
+    scans.push_back(ev::parse_real_scan(file_line, static_cast<std::uint64_t>(k)).scan);
+  }
+  const auto site = ev::mine_site_negatives(scans, {}, {}, 7);
+  CHECK(site.scans == 50);
+  CHECK(site.negatives.size() + site.left_out == site.clusters);
+  CHECK(site.left_out >= 40);  // the walker, in (nearly) every scan
+  std::size_t posts = 0;
+  for (std::size_t i = 0; i < site.negatives.size(); ++i) {
+    CHECK(site.negatives.labels()[i] == -1);
+    CHECK(site.negatives.origins()[i].run == 7);
+    if (std::abs(site.negatives.distance_m(i) - std::hypot(1.5, 1.0)) < 0.1) ++posts;
+  }
+  CHECK(posts == 50);
 }
