@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "ugvwatch/common/clock.hpp"
+#include "ugvwatch/common/escape.hpp"
 #include "ugvwatch/common/logging.hpp"
 #include "ugvwatch/common/repeat_limiter.hpp"
 #include "ugvwatch/hokuyo/scan_stream.hpp"
@@ -158,7 +159,7 @@ class HokuyoDriver::Session {
       reply_timer_.cancel();
       const auto& r = handshake_->request();
       spdlog::info("laser {}: streaming steps {}..{} of the {}", address_, r.start_step, r.end_step,
-                   handshake_->parameters() ? handshake_->parameters()->model : std::string("sensor"));
+                   handshake_->parameters() ? escape_bytes(handshake_->parameters()->model) : std::string("sensor"));
       watch_for_scans();
       return;
     }

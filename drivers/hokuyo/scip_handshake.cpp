@@ -15,7 +15,7 @@ std::string ScipHandshake::resolve_steps(const SensorParameters& sensor) {
   const int last = steps_.last.value_or(sensor.last_step);
   if (first < sensor.first_step || last > sensor.last_step || first > last) {
     return "steps " + std::to_string(first) + ".." + std::to_string(last) + " requested, but the sensor (" +
-           sensor.model + ") measures steps " + std::to_string(sensor.first_step) + ".." +
+           escape_bytes(sensor.model) + ") measures steps " + std::to_string(sensor.first_step) + ".." +
            std::to_string(sensor.last_step) + " (PP: AMIN " + std::to_string(sensor.first_step) + ", AMAX " +
            std::to_string(sensor.last_step) + "); set first_step/last_step within it, or leave them unset";
   }
