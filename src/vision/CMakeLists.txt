@@ -10,6 +10,7 @@ ugvwatch_add_module(ugvwatch_vision
     binomial_rule.cpp
     adaptive_roi.cpp
     vision_detector.cpp
+    frame_size.cpp
     svm_training.cpp
   PUBLIC_LIBS ugvwatch_config ugvwatch_laser Eigen3::Eigen opencv_core opencv_imgproc opencv_objdetect
   PRIVATE_LIBS ugvwatch_common opencv_ml opencv_imgcodecs)

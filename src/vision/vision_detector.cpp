@@ -24,10 +24,18 @@ VisionOptions VisionOptions::from_settings(const config::VisionSettings& s) {
 }
 
 VisionDetector::VisionDetector(CameraModel camera, SvmModel model, VisionOptions options)
+    : VisionDetector(std::move(camera), std::make_shared<const HogClassifier>(std::move(model)), options) {}
+
+VisionDetector::VisionDetector(CameraModel camera, std::shared_ptr<const HogClassifier> classifier,
+                               VisionOptions options)
     : camera_(std::move(camera)),
       options_(options),
-      classifier_(std::make_unique<const HogClassifier>(std::move(model))),
+      classifier_(std::move(classifier)),
       adaptive_(*classifier_, options.adaptive) {}
+
+std::unique_ptr<VisionDetector> VisionDetector::with_camera(CameraModel camera) const {
+  return std::unique_ptr<VisionDetector>(new VisionDetector(std::move(camera), classifier_, options_));
+}
 
 ClusterVision VisionDetector::classify(const cv::Mat& frame, const laser::Cluster& cluster,
                                        RoiWorkspace& ws) const {

@@ -8,6 +8,7 @@ ugvwatch_test(test_vision
     test_adaptive_roi.cpp
     test_semi_synthetic.cpp
     test_svm_training.cpp
+    test_frame_size.cpp
   LIBS ugvwatch_vision ugvwatch_vision_synthesis opencv_calib3d opencv_imgcodecs
   TIMEOUT 300)
 # The pedestrian sprites are cut out of OpenCV's sample video once and kept here.

@@ -56,15 +56,22 @@ class VisionDetector {
   void classify_all(const cv::Mat& frame, std::span<const laser::Cluster> clusters,
                     std::vector<ClusterVision>& out, RoiWorkspace& workspace) const;
 
+  // The same classifier and options for another camera model (frames of another size, see
+  // ugvwatch/vision/frame_size.hpp); the classifier is shared, not copied.
+  [[nodiscard]] std::unique_ptr<VisionDetector> with_camera(CameraModel camera) const;
+
   [[nodiscard]] const CameraModel& camera() const { return camera_; }
   [[nodiscard]] const HogClassifier& classifier() const { return *classifier_; }
   [[nodiscard]] const VisionOptions& options() const { return options_; }
 
  private:
+  VisionDetector(CameraModel camera, std::shared_ptr<const HogClassifier> classifier, VisionOptions options);
+
   CameraModel camera_;
   VisionOptions options_;
-  // Heap-held so that the adaptive classifier's reference to it stays valid.
-  std::unique_ptr<const HogClassifier> classifier_;
+  // Heap-held so that the adaptive classifier's reference to it stays valid; shared by the
+  // detectors made with with_camera().
+  std::shared_ptr<const HogClassifier> classifier_;
   AdaptiveRoiClassifier adaptive_;
 };
 
