@@ -151,6 +151,8 @@ Result<std::string_view> DatagramEncoder::encode(const HeartbeatMessage& message
   if (auto e = check_non_negative("latency_ms_p99", message.latency_ms_p99)) return *e;
   if (message.uptime_s)
     if (auto e = check_non_negative("uptime_s", *message.uptime_s)) return *e;
+  if (message.camera_reason)
+    if (auto e = check_text("camera_reason", *message.camera_reason)) return *e;
 
   text_.clear();
   fmt::format_to(std::back_inserter(text_), R"({{"v":{},"type":"heartbeat","node":)", protocol_version);
@@ -175,6 +177,10 @@ Result<std::string_view> DatagramEncoder::encode(const HeartbeatMessage& message
     fmt::format_to(std::back_inserter(text_), R"(,"send_errors":{})", *message.send_errors);
   if (message.record_errors)
     fmt::format_to(std::back_inserter(text_), R"(,"record_errors":{})", *message.record_errors);
+  if (message.camera_reason) {
+    text_ += R"(,"camera_reason":)";
+    detail::append_json_string(text_, *message.camera_reason);
+  }
   text_.push_back('}');
   if (text_.size() > max_datagram_bytes)
     return Error{fmt::format("heartbeat: {} bytes, more than {} (a number is too large to write)",

@@ -191,6 +191,7 @@ HeartbeatMessage parse_heartbeat(const Fields& f) {
   if (f.find("uptime_s") != nullptr) m.uptime_s = f.non_negative("uptime_s");
   m.send_errors = f.optional_count("send_errors");
   m.record_errors = f.optional_count("record_errors");
+  if (f.find("camera_reason") != nullptr) m.camera_reason = f.text("camera_reason");
   return m;
 }
 

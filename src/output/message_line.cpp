@@ -43,6 +43,7 @@ std::string heartbeat_line(const HeartbeatMessage& m) {
     fmt::format_to(std::back_inserter(line), " send errors {}", *m.send_errors);
   if (m.record_errors.value_or(0) > 0)
     fmt::format_to(std::back_inserter(line), " RECORDING LOST {}", *m.record_errors);
+  if (m.camera_reason) fmt::format_to(std::back_inserter(line), " (camera: {})", terminal_safe(*m.camera_reason));
   return line;
 }
 

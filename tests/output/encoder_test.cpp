@@ -6,6 +6,7 @@
 
 #include "output/message_fixtures.hpp"
 #include "ugvwatch/output/datagram_encoder.hpp"
+#include "ugvwatch/output/datagram_parser.hpp"
 
 using namespace ugvwatch;
 using namespace ugvwatch::output;
@@ -107,6 +108,28 @@ TEST_CASE("output: heartbeat datagram has the contract's fields, order and types
     CHECK(more["uptime_s"].get<double>() == Approx(12.2).margin(0.051));
     CHECK(more["send_errors"] == 4);
   }
+}
+
+TEST_CASE("output: camera_reason is written only when set and read back escaped", "[output][encoder]") {
+  DatagramEncoder encoder;
+  auto message = testing::contract_heartbeat();
+  CHECK_FALSE(parsed(*encoder.encode(message)).contains("camera_reason"));
+
+  message.camera = SensorState::down;
+  message.camera_reason = "frame 2048x2048, calibration is for 4000x3000 \"cam\"";
+  const auto text = encoder.encode(message);
+  REQUIRE(text.ok());
+  const auto json = parsed(*text);
+  CHECK(keys(json).back() == "camera_reason");
+  CHECK(json["camera_reason"] == *message.camera_reason);
+  const auto back = parse_datagram(*text);
+  REQUIRE(back.ok());
+  CHECK(std::get<HeartbeatMessage>(*back).camera_reason == message.camera_reason);
+
+  // Like every text field: not empty.
+  message.camera_reason = "";
+  REQUIRE_FALSE(encoder.encode(message).ok());
+  CHECK_THAT(encoder.encode(message).error().message, Catch::Contains("camera_reason"));
 }
 
 TEST_CASE("output: p_camera is null when the camera did not see the human", "[output][encoder]") {

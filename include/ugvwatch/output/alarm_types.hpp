@@ -68,6 +68,9 @@ struct HeartbeatMessage {
   // Recording on: records (laser events, frames) lost since start because they could not be
   // written (disk full, I/O error) or the writer fell behind. Absent when not recording.
   std::optional<std::uint64_t> record_errors;
+  // Why the camera is stale or down ("frame 2048x2048, calibration is for 4000x3000 ..."); absent
+  // while it is ok or off.
+  std::optional<std::string> camera_reason;
 
   friend bool operator==(const HeartbeatMessage&, const HeartbeatMessage&) = default;
 };
