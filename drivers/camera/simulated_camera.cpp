@@ -30,7 +30,25 @@ void SimulatedCamera::start() {
     std::lock_guard lock(mutex_);
     stopping_ = false;
   }
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this] {
+    // The thread's boundary (docs/reliability.md): a render function or a callback that throws
+    // ends the simulated stream, reported down with what was thrown; never std::terminate.
+    std::string what;
+    try {
+      run();
+      return;
+    } catch (const std::exception& e) {
+      what = e.what();
+    } catch (...) {
+      what = "unknown exception";
+    }
+    spdlog::error("simulated camera failed: {}", what);
+    try {
+      set_state(SensorState::down, "simulated camera failed: " + what);
+    } catch (...) {
+      state_ = SensorState::down;
+    }
+  });
 }
 
 void SimulatedCamera::stop() {

@@ -59,6 +59,31 @@ bool ThreadedCamera::sleep_for(std::chrono::milliseconds duration) {
 }
 
 void ThreadedCamera::run() {
+  // The driver thread's boundary (docs/reliability.md): an exception from the backend or from a
+  // callback closes the camera (the stack unwinds through it), reports it down with what was
+  // thrown, and the loop starts again after the longest back-off, as for a camera that failed.
+  while (!stop_requested_) {
+    std::string what;
+    try {
+      drive();
+      return;
+    } catch (const std::exception& e) {
+      what = e.what();
+    } catch (...) {
+      what = "unknown exception";
+    }
+    spdlog::error("camera {}: driver failed: {}", backend_->name(), what);
+    try {
+      set_state(SensorState::down, fmt::format("{}: driver failed: {}", backend_->name(), what));
+    } catch (...) {
+      state_ = SensorState::down;  // the state callback itself threw: the state is still true
+    }
+    if (!sleep_for(timing_.backoff_max)) break;
+  }
+  state_ = SensorState::down;
+}
+
+void ThreadedCamera::drive() {
   // The heartbeat shows "down" until the first frame: the camera is not there yet.
   if (callbacks_.on_state) callbacks_.on_state(SensorState::down, "opening the camera");
   auto backoff = timing_.backoff_min;

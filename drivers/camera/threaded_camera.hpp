@@ -28,7 +28,9 @@ class ThreadedCamera final : public Camera {
   [[nodiscard]] std::string_view backend() const override { return backend_->name(); }
 
  private:
+  // The thread: drive() inside a boundary that no exception passes.
   void run();
+  void drive();
   // Streams from an open camera until it is lost, goes silent or stop() is called.
   void stream(OpenCamera& open_camera);
   void set_state(SensorState state, std::string_view reason);

@@ -45,7 +45,27 @@ class HokuyoDriver::Session {
 
   void run() {
     asio::post(io_, [this] { connect(); });
-    thread_ = std::thread([this] { io_.run(); });
+    thread_ = std::thread([this] {
+      // The I/O thread's boundary (docs/reliability.md): a handler that throws fails the
+      // connection like a transport fault (down, reconnect with back-off) and the loop runs on.
+      for (;;) {
+        std::string what;
+        try {
+          io_.run();
+          return;
+        } catch (const std::exception& e) {
+          what = e.what();
+        } catch (...) {
+          what = "unknown exception";
+        }
+        try {
+          fail("driver failed: " + what);
+        } catch (...) {
+          spdlog::critical("laser {}: driver failed ({}) and could not recover", address_, what);
+          return;
+        }
+      }
+    });
   }
 
   void stop() {

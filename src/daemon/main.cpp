@@ -63,6 +63,14 @@ int main(int argc, char** argv) {
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   std::signal(SIGPIPE, SIG_IGN);
 
-  ugvwatch::daemon::Daemon daemon(options, std::move(config));
-  return daemon.run();
+  // The main thread's boundary (docs/reliability.md): exit code 1 with the reason, not an abort.
+  try {
+    ugvwatch::daemon::Daemon daemon(options, std::move(config));
+    return daemon.run();
+  } catch (const std::exception& e) {
+    spdlog::critical("stopped: {}", e.what());
+  } catch (...) {
+    spdlog::critical("stopped: unknown exception");
+  }
+  return 1;
 }

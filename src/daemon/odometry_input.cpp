@@ -76,27 +76,37 @@ OdometryInput::~OdometryInput() {
 }
 
 void OdometryInput::run() {
+  // The thread's boundary (docs/reliability.md): a datagram whose handling throws is ignored like
+  // a malformed one, and the thread goes on.
   while (!stopping_) {
-    auto got = receiver_->receive(std::chrono::milliseconds(100));
-    if (!got) {
-      spdlog::warn("odometry: {}", got.error().message);
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-      continue;
+    try {
+      receive_one();
+    } catch (const std::exception& e) {
+      if (rejected_++ % 100 == 0) spdlog::warn("odometry: a datagram ignored: {}", e.what());
     }
-    if (!got.value()) continue;
-    auto parsed = parse_odometry(got.value()->bytes);
-    if (!parsed.sample) {
-      if (rejected_++ % 100 == 0) {
-        spdlog::warn("odometry: a datagram from {} ignored: {} ({} so far)", got.value()->source.to_string(),
-                     parsed.problem, rejected_.load());
-      }
-      continue;
-    }
-    parsed.sample->received_ns = realtime_ns();
-    std::lock_guard lock(mutex_);
-    latest_ = parsed.sample;
-    ++accepted_;
   }
+}
+
+void OdometryInput::receive_one() {
+  auto got = receiver_->receive(std::chrono::milliseconds(100));
+  if (!got) {
+    spdlog::warn("odometry: {}", got.error().message);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    return;
+  }
+  if (!got.value()) return;
+  auto parsed = parse_odometry(got.value()->bytes);
+  if (!parsed.sample) {
+    if (rejected_++ % 100 == 0) {
+      spdlog::warn("odometry: a datagram from {} ignored: {} ({} so far)", got.value()->source.to_string(),
+                   parsed.problem, rejected_.load());
+    }
+    return;
+  }
+  parsed.sample->received_ns = realtime_ns();
+  std::lock_guard lock(mutex_);
+  latest_ = parsed.sample;
+  ++accepted_;
 }
 
 std::optional<OdometrySample> OdometryInput::latest(std::int64_t now_ns, std::int64_t max_age_ns) const {

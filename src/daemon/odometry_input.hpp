@@ -47,6 +47,7 @@ class OdometryInput {
  private:
   explicit OdometryInput(std::unique_ptr<output::DatagramReceiver> receiver);
   void run();
+  void receive_one();
 
   std::unique_ptr<output::DatagramReceiver> receiver_;
   mutable std::mutex mutex_;

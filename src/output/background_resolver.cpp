@@ -26,7 +26,16 @@ void BackgroundResolver::run(const std::shared_ptr<State>& state) {
     state->requests.pop_front();
     state->looking_up = true;
     lock.unlock();
-    auto resolution = state->resolver(endpoint);
+    // The thread's boundary (docs/reliability.md): a resolver that throws is a failed lookup,
+    // retried like any other.
+    Resolution resolution;
+    try {
+      resolution = state->resolver(endpoint);
+    } catch (const std::exception& e) {
+      resolution = Resolution{{}, std::string("lookup failed: ") + e.what()};
+    } catch (...) {
+      resolution = Resolution{{}, "lookup failed: unknown exception"};
+    }
     lock.lock();
     state->looking_up = false;
     if (state->stopping) return;

@@ -72,6 +72,7 @@ bool Pipeline::offer_scan(const Scan& scan) {
   ++scans_in_;
   Scan* slot = scans_.try_acquire();
   while (slot == nullptr && options_.timing == Timing::replay && running_) {
+    if (thread_done_) break;  // a pipeline thread that died takes nothing any more
     std::this_thread::sleep_for(std::chrono::microseconds(200));
     slot = scans_.try_acquire();
   }
@@ -178,6 +179,23 @@ void Pipeline::shed() {
 }
 
 void Pipeline::run() {
+  // The last boundary: a cycle's failure is caught in loop() already, so only the pipeline's own
+  // machinery can get here. The thread then ends as if the input had; the loop counter stops, so
+  // systemd's watchdog restarts the daemon (docs/reliability.md).
+  try {
+    loop();
+  } catch (const std::exception& e) {
+    spdlog::critical("pipeline thread failed: {}", e.what());
+  } catch (...) {
+    spdlog::critical("pipeline thread failed: unknown exception");
+  }
+  std::lock_guard lock(idle_mutex_);
+  finished_ = true;
+  thread_done_ = true;
+  idle_cv_.notify_all();
+}
+
+void Pipeline::loop() {
   std::int64_t now = now_ns();
   for (;;) {
     auto wait = std::chrono::duration_cast<std::chrono::microseconds>(kIdleWait);
@@ -195,7 +213,14 @@ void Pipeline::run() {
       if (before_cycle_) before_cycle_();
       const bool skip_vision = backlog_left_ > 0;
       if (backlog_left_ > 0) --backlog_left_;
-      process(*pair->scan, pair->frame, skip_vision);
+      // A cycle that fails is lost, counted and logged; the next scan is processed as usual.
+      try {
+        process(*pair->scan, pair->frame, skip_vision);
+      } catch (const std::exception& e) {
+        if (cycle_errors_++ % 100 == 0) spdlog::error("cycle of scan {} failed: {}", pair->scan->seq, e.what());
+      } catch (...) {
+        if (cycle_errors_++ % 100 == 0) spdlog::error("cycle of scan {} failed: unknown exception", pair->scan->seq);
+      }
       sync_.release_head();
       drain(now);
       shed();
@@ -207,10 +232,29 @@ void Pipeline::run() {
     if (!running_ && options_.timing == Timing::live) break;
     if (ended && sync_.waiting_scans() == 0) break;
   }
-  std::lock_guard lock(idle_mutex_);
-  finished_ = true;
-  thread_done_ = true;
-  idle_cv_.notify_all();
+}
+
+void Pipeline::run_camera_stage(const Frame& frame) {
+  // The camera stage's boundary: a failure there leaves this cycle laser-only (every P_camera
+  // absent), counted in vision_errors and kept for the heartbeat's camera_reason.
+  std::string what;
+  try {
+    camera_->classify(frame, detections_, p_camera_);
+    return;
+  } catch (const std::exception& e) {
+    what = e.what();
+  } catch (...) {
+    what = "unknown exception";
+  }
+  p_camera_.assign(detections_.size(), std::nullopt);
+  if (vision_errors_++ % 100 == 0) spdlog::error("camera stage failed, cycle run laser-only: {}", what);
+  std::lock_guard lock(error_mutex_);
+  last_vision_error_ = std::move(what);
+}
+
+std::string Pipeline::last_vision_error() const {
+  std::lock_guard lock(error_mutex_);
+  return last_vision_error_;
 }
 
 void Pipeline::process(const Scan& scan, const Frame* frame, bool skip_vision) {
@@ -218,7 +262,7 @@ void Pipeline::process(const Scan& scan, const Frame* frame, bool skip_vision) {
   p_camera_.assign(detections_.size(), std::nullopt);
   result_.had_frame = frame != nullptr;
   result_.vision_skipped = skip_vision && frame != nullptr && camera_ != nullptr;
-  if (frame != nullptr && camera_ != nullptr && !skip_vision) camera_->classify(*frame, detections_, p_camera_);
+  if (frame != nullptr && camera_ != nullptr && !skip_vision) run_camera_stage(*frame);
   if (result_.vision_skipped) ++vision_shed_;
   if (frame != nullptr) ++paired_;
 
@@ -264,6 +308,8 @@ PipelineStats Pipeline::stats() const {
   s.cycles = cycles_;
   s.loop_ticks = loop_ticks_;
   s.paired = paired_;
+  s.vision_errors = vision_errors_;
+  s.cycle_errors = cycle_errors_;
   const auto last_shed = last_shed_mono_ns_.load();
   s.shedding = last_shed != 0 && monotonic_ns() - last_shed < kSheddingReportNs;
   std::vector<double> window;
@@ -287,7 +333,7 @@ PipelineStats Pipeline::stats() const {
 void Pipeline::wait_until_idle() const {
   std::unique_lock lock(idle_mutex_);
   idle_cv_.wait(lock, [&] {
-    const auto done = cycles_.load() + scans_shed_.load() + scans_dropped_.load();
+    const auto done = cycles_.load() + cycle_errors_.load() + scans_shed_.load() + scans_dropped_.load();
     return done >= scans_in_.load() || finished_;
   });
 }

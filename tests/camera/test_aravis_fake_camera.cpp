@@ -2,8 +2,12 @@
 // (arv-fake-gv-camera-0.8, package aravis-tools), run as a child process that the test kills and
 // restarts.
 #include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <atomic>
 #include <cstdlib>
 #include <filesystem>
+#include <stdexcept>
 
 #include "aravis/gvcp_probe.hpp"
 #include "camera/child_process.hpp"
@@ -114,4 +118,61 @@ TEST_CASE("camera: aravis streams from the fake GigE camera, notices it die and 
   check_ordered(frames);  // seq and stamps keep increasing across the reconnection
   CHECK(cam.counters().frames == frames.size());
   CHECK(cam.counters().conversion_errors == 0);
+}
+
+TEST_CASE("camera: a frame callback that throws leaves the aravis driver down with the reason; it streams again",
+          "[camera][aravis][fault]") {
+  if (!on_path(kFakeCamera)) {
+    WARN("skipped: " << kFakeCamera << " is not installed (Debian package aravis-tools)");
+    return;
+  }
+  if (gvcp_answers()) {
+    WARN("skipped: a GigE Vision device already answers on 127.0.0.1:3956; this test needs the address to itself");
+    return;
+  }
+  test::ChildProcess fake({kFakeCamera, "-i", "127.0.0.1"});
+  REQUIRE(fake.started());
+  REQUIRE(test::wait_for([] { return gvcp_answers(); }, 10s));
+
+  config::CameraSettings settings;
+  settings.backend = config::CameraBackend::aravis;
+  settings.id = "127.0.0.1";
+  settings.width = 320;
+  settings.height = 240;
+  settings.fps = 25.0;
+  settings.stale_timeout_ms = 300;
+  camera::CameraTiming timing;
+  timing.lost_after = 1000ms;
+  timing.backoff_min = 100ms;
+  timing.backoff_max = 500ms;
+  // The consumer fails once, on the 5th frame, as a daemon's frame callback might (out of memory).
+  test::FrameLog log;
+  auto callbacks = log.callbacks();
+  std::atomic<int> calls{0};
+  callbacks.on_frame = [&, keep = callbacks.on_frame](const Frame& f) {
+    if (++calls == 5) throw std::runtime_error("consumer failed on frame 5");
+    keep(f);
+  };
+  auto made = camera::make_camera(settings, std::move(callbacks), timing);
+  REQUIRE(made.ok());
+  auto& cam = *made.camera;
+  cam.start();
+
+  // Before, the exception left the driver thread and std::terminate ended the process.
+  REQUIRE(test::wait_for([&] { return calls >= 5; }, 20s));
+  REQUIRE(test::wait_for(
+      [&] {
+        const auto states = log.states();
+        return std::any_of(states.begin(), states.end(), [](const auto& s) {
+          return s.first == SensorState::down && s.second == "aravis: driver failed: consumer failed on frame 5";
+        });
+      },
+      5s));
+  // Then it opens the camera again by itself and frames flow.
+  REQUIRE(test::wait_for([&] { return log.frame_count() >= 15; }, 20s));
+  CHECK(cam.state() == SensorState::ok);
+  cam.stop();
+  fake.kill();
+  const auto frames = log.frames();
+  check_ordered(frames);
 }

@@ -1,2 +1,2 @@
-ugvwatch_test(test_pipeline SOURCES test_synchronizer.cpp test_shedding.cpp
+ugvwatch_test(test_pipeline SOURCES test_synchronizer.cpp test_shedding.cpp test_boundaries.cpp
   LIBS ugvwatch_pipeline ugvwatch_sim_scene)

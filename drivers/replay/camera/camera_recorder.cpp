@@ -50,7 +50,14 @@ void CameraRecorder::write_loop() {
       if (stopping_.load()) break;
       continue;
     }
-    const auto status = writer_.append_frame(slot->header, slot->pixels);
+    // An exception is a failed write like any other (docs/reliability.md): counted, and the
+    // writer thread goes on.
+    replay::Status status;
+    try {
+      status = writer_.append_frame(slot->header, slot->pixels);
+    } catch (const std::exception& e) {
+      status = replay::Error{std::string("writing failed: ") + e.what()};
+    }
     queue_.release(slot);
     if (!status.ok()) {
       if (failures_++ % 100 == 0) spdlog::error("camera recorder: {}", status.error().message);

@@ -60,7 +60,14 @@ void LaserRecorder::write_loop() {
       if (stopping_.load()) break;
       continue;
     }
-    const auto status = writer_.append_laser(slot->type, slot->host_ns, slot->bytes);
+    // An exception is a failed write like any other (docs/reliability.md): counted, and the
+    // writer thread goes on.
+    replay::Status status;
+    try {
+      status = writer_.append_laser(slot->type, slot->host_ns, slot->bytes);
+    } catch (const std::exception& e) {
+      status = replay::Error{std::string("writing failed: ") + e.what()};
+    }
     queue_.release(slot);
     if (!status.ok()) {
       if (failures_++ % 100 == 0) spdlog::error("recorder: {}", status.error().message);

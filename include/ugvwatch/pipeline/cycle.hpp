@@ -35,7 +35,9 @@ struct CycleResult {
 };
 
 // The camera half of a cycle: for each laser cluster, whether the camera saw it and P_camera.
-// Called on the pipeline thread; an implementation may use worker threads inside.
+// Called on the pipeline thread; an implementation may use worker threads inside, and must keep
+// their exceptions on them. An exception out of classify() makes that cycle laser-only; the
+// pipeline counts it (PipelineStats::vision_errors) and goes on (docs/reliability.md).
 class CameraStage {
  public:
   virtual ~CameraStage() = default;

@@ -22,6 +22,7 @@
 #include <memory>
 #include <condition_variable>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -64,6 +65,8 @@ struct PipelineStats {
   std::uint64_t cycles = 0;            // scans fully processed
   std::uint64_t loop_ticks = 0;        // pipeline thread iterations (progress, for the watchdog)
   std::uint64_t paired = 0;            // cycles with a frame
+  std::uint64_t vision_errors = 0;     // cycles the camera stage failed in (run laser-only instead)
+  std::uint64_t cycle_errors = 0;      // cycles that failed outside the camera stage (no datagram)
   bool shedding = false;               // a shed happened in the last second
   double latency_ms_p50 = 0;           // scan received → cycle done, over the last 10 s
   double latency_ms_p99 = 0;
@@ -91,6 +94,8 @@ class Pipeline {
   void end_of_input();
 
   [[nodiscard]] PipelineStats stats() const;
+  // What the camera stage's last failure said ("" if it never failed).
+  [[nodiscard]] std::string last_vision_error() const;
   // Blocks until every offered scan was processed or shed (replay and tests).
   void wait_until_idle() const;
 
@@ -98,10 +103,13 @@ class Pipeline {
   void set_before_cycle_hook(std::function<void()> hook) { before_cycle_ = std::move(hook); }
 
  private:
+  // The pipeline thread: loop() inside a boundary that no exception passes (docs/reliability.md).
   void run();
+  void loop();
   void drain(std::int64_t& now_ns);
   void shed();
   void process(const Scan& scan, const Frame* frame, bool skip_vision);
+  void run_camera_stage(const Frame& frame);
   std::int64_t now_ns() const;
   void record_latency(std::int64_t ns);
 
@@ -133,7 +141,9 @@ class Pipeline {
   std::function<void()> before_cycle_;
 
   std::atomic<std::uint64_t> scans_in_{0}, frames_in_{0}, scans_dropped_{0}, frames_dropped_{0}, scans_shed_{0},
-      vision_shed_{0}, cycles_{0}, loop_ticks_{0}, paired_{0};
+      vision_shed_{0}, cycles_{0}, loop_ticks_{0}, paired_{0}, vision_errors_{0}, cycle_errors_{0};
+  mutable std::mutex error_mutex_;
+  std::string last_vision_error_;  // guarded by error_mutex_
   std::atomic<std::int64_t> last_shed_mono_ns_{0};
 
   mutable std::mutex latency_mutex_;
