@@ -10,6 +10,7 @@
 #include "ugvwatch/camera/camera.hpp"
 #include "ugvwatch/camera/camera_recorder.hpp"
 #include "ugvwatch/camera/camera_replay.hpp"
+#include "ugvwatch/vision/frame_size.hpp"
 #include "ugvwatch/vision/svm_model.hpp"
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/common/logging.hpp"
@@ -72,6 +73,37 @@ struct RateSample {
 double rate(std::uint64_t now, std::uint64_t before, std::int64_t dt_ns) {
   return dt_ns > 0 ? static_cast<double>(now - before) * 1e9 / static_cast<double>(dt_ns) : 0.0;
 }
+
+// A reason as the heartbeat carries it: short enough that the datagram stays within its limit
+// even with every byte escaped, cut on a UTF-8 character boundary.
+std::string heartbeat_reason(std::string_view reason) {
+  constexpr std::size_t kMaxBytes = 120;
+  if (reason.size() <= kMaxBytes) return std::string(reason);
+  std::size_t end = kMaxBytes;
+  while (end > 0 && (static_cast<unsigned char>(reason[end]) & 0xC0) == 0x80) --end;
+  return std::string(reason.substr(0, end));
+}
+
+// Runs the body of a thread of ours inside a boundary: an exception is logged and handed to
+// `failed`, never to std::terminate (docs/reliability.md).
+template <typename Body, typename Failed>
+void guarded(std::string_view thread_name, Body&& body, Failed&& failed) noexcept {
+  std::string what;
+  try {
+    body();
+    return;
+  } catch (const std::exception& e) {
+    what = e.what();
+  } catch (...) {
+    what = "unknown exception";
+  }
+  spdlog::error("{} thread failed: {}", thread_name, what);
+  try {
+    failed(what);
+  } catch (...) {
+    spdlog::critical("{} thread: its failure could not be handled", thread_name);
+  }
+}
 }  // namespace
 
 struct Daemon::Components {
@@ -96,7 +128,90 @@ struct Daemon::Components {
   std::atomic<bool> replay_done{false};
 
   std::atomic<SensorState> laser_state{SensorState::down};
-  std::atomic<SensorState> camera_state{SensorState::off};
+
+  // The camera's state as the heartbeat tells it: the driver's own, unless its frames are of a
+  // size the frame size rule refuses (docs/cameras.md), which makes it "down" with that reason.
+  mutable std::mutex camera_mutex;
+  SensorState camera_driver_state = SensorState::off;  // guarded by camera_mutex
+  std::string camera_driver_reason;                    // guarded by camera_mutex
+  std::string camera_refusal;                          // guarded by camera_mutex; "" = none
+  std::uint64_t vision_errors_seen = 0;                // heartbeat side only
+
+  // The frame size rule at the door of the pipeline; used by the one thread that produces frames
+  // (the camera driver's, or the camera replay's). Unset without a vision stage: then the size
+  // of a frame matters to nothing.
+  struct FrameSizeGate {
+    cv::Size calibration;
+    cv::Size last{0, 0};
+    bool accepted = true;
+  };
+  std::optional<FrameSizeGate> frame_gate;
+
+  void set_camera_driver_state(SensorState state, std::string_view reason) {
+    bool live = false;
+    {
+      std::lock_guard lock(camera_mutex);
+      camera_driver_state = state;
+      camera_driver_reason = reason;
+      live = state == SensorState::ok && camera_refusal.empty();
+    }
+    pipeline->set_camera_live(live);
+  }
+
+  void set_camera_refusal(std::string refusal) {
+    bool live = false;
+    {
+      std::lock_guard lock(camera_mutex);
+      camera_refusal = std::move(refusal);
+      live = camera_driver_state == SensorState::ok && camera_refusal.empty();
+    }
+    // A refused camera is one the scans must not wait for: the laser goes on alone.
+    pipeline->set_camera_live(live);
+  }
+
+  // Whether a frame may go to the pipeline; judges each new size once (docs/cameras.md).
+  bool admit_frame(const Frame& frame) {
+    if (!frame_gate) return true;
+    auto& gate = *frame_gate;
+    const cv::Size size(frame.width, frame.height);
+    if (size == gate.last) return gate.accepted;
+    gate.last = size;
+    const auto verdict = vision::judge_frame_size(gate.calibration, size);
+    gate.accepted = verdict.accepted();
+    if (!gate.accepted) {
+      spdlog::error("camera refused: {}; running laser-only until it sends frames the calibration fits",
+                    verdict.reason);
+      set_camera_refusal(verdict.reason);
+      return false;
+    }
+    if (!verdict.scale->identity()) {
+      spdlog::warn("camera: frames of {}x{} are {} x the calibration's {}x{}: intrinsics scaled to match",
+                   size.width, size.height, verdict.scale->factor(), gate.calibration.width,
+                   gate.calibration.height);
+    }
+    set_camera_refusal("");
+    return true;
+  }
+
+  // The heartbeat's camera and camera_reason.
+  void camera_heartbeat(output::HeartbeatMessage& hb, const pipeline::PipelineStats& s) {
+    std::lock_guard lock(camera_mutex);
+    hb.camera = camera_driver_state;
+    std::string reason = camera_driver_reason;
+    if (camera_driver_state == SensorState::ok && !camera_refusal.empty()) {
+      hb.camera = SensorState::down;
+      reason = camera_refusal;
+    } else if (camera_driver_state == SensorState::ok && s.vision_errors > vision_errors_seen) {
+      // Frames come, but the vision stage failed on them since the last heartbeat.
+      hb.camera = SensorState::down;
+      reason = fmt::format("vision failed in {} cycle(s): {}", s.vision_errors - vision_errors_seen,
+                           pipeline->last_vision_error());
+    }
+    vision_errors_seen = s.vision_errors;
+    hb.camera_reason = std::nullopt;
+    if (hb.camera != SensorState::ok && hb.camera != SensorState::off && !reason.empty())
+      hb.camera_reason = heartbeat_reason(reason);
+  }
 
   std::int64_t started_mono_ns = monotonic_ns();
   std::int64_t next_heartbeat_mono_ns = 0;
@@ -113,7 +228,7 @@ struct Daemon::Components {
                                           : RateSample{now_ns, s.scans_in, s.frames_in, s.cycles};
     const auto dt = sample.time_ns - last_rates.time_ns;
     hb.laser = laser_state.load();
-    hb.camera = camera_state.load();
+    camera_heartbeat(hb, s);
     hb.scans_hz = last_rates.time_ns ? rate(sample.scans, last_rates.scans, dt) : 0.0;
     hb.frames_hz = last_rates.time_ns ? rate(sample.frames, last_rates.frames, dt) : 0.0;
     hb.cycles_hz = last_rates.time_ns ? rate(sample.cycles, last_rates.cycles, dt) : 0.0;
@@ -205,7 +320,9 @@ std::unique_ptr<Daemon::Components> Daemon::build(const config::Config& config, 
       auto vision_detector = std::make_unique<vision::VisionDetector>(
           vision::CameraModel(config.calibration, cv::Size(config.camera.width, config.camera.height)),
           vision::load_svm_model(config.vision.model), vision::VisionOptions::from_settings(config.vision));
-      vision_stage = std::make_unique<VisionStage>(std::move(vision_detector), std::max(0, config.pipeline.workers - 1));
+      vision_stage = std::make_unique<VisionStage>(std::move(vision_detector), config.calibration,
+                                                   std::max(0, config.pipeline.workers - 1));
+      c->frame_gate = Components::FrameSizeGate{cv::Size(config.camera.width, config.camera.height)};
     } catch (const std::exception& e) {
       error = std::string("vision: ") + e.what();
       return nullptr;
@@ -243,23 +360,37 @@ std::unique_ptr<Daemon::Components> Daemon::build(const config::Config& config, 
         error = "--replay: " + frames.error().message;
         return nullptr;
       }
-      c->camera_state = SensorState::ok;
-      c->pipeline->set_camera_live(true);
+      // The first frame's size is judged before anything runs, so that a replay's heartbeats do
+      // not depend on how far its readers got; later frames pass the same gate.
+      if (c->frame_gate) {
+        if (auto peek = camera::CameraReplay::open(options_.replay_directory)) {
+          if (const Frame* first = peek.value().next_frame()) c->admit_frame(*first);
+        }
+      }
+      c->set_camera_driver_state(SensorState::ok, "replaying the recorded frames");
       c->camera_replay_thread = std::thread([raw = c.get(), speed = options_.replay_speed, passes = options_.replay_passes,
                                              pass_ns, dir = options_.replay_directory,
                                              first = std::make_shared<camera::CameraReplay>(std::move(frames).value())]() mutable {
-        // Taken out of the capture, so that a pass's files are closed when the next pass opens its own.
-        std::shared_ptr<camera::CameraReplay> source = std::move(first);
-        for (int pass = 0; pass < passes && !raw->replay_stop; ++pass) {
-          if (pass > 0) {
-            auto reopened = camera::CameraReplay::open(dir);
-            if (!reopened) break;
-            source = std::make_shared<camera::CameraReplay>(std::move(reopened).value());
-            source->set_time_offset(pass * pass_ns);
-          }
-          source->run(speed, [&](const Frame& f) { raw->pipeline->offer_frame(f); },
-                      [&] { return !raw->replay_stop.load(); });
-        }
+        guarded(
+            "camera replay",
+            [&] {
+              // Taken out of the capture, so that a pass's files are closed when the next pass opens its own.
+              std::shared_ptr<camera::CameraReplay> source = std::move(first);
+              for (int pass = 0; pass < passes && !raw->replay_stop; ++pass) {
+                if (pass > 0) {
+                  auto reopened = camera::CameraReplay::open(dir);
+                  if (!reopened) break;
+                  source = std::make_shared<camera::CameraReplay>(std::move(reopened).value());
+                  source->set_time_offset(pass * pass_ns);
+                }
+                source->run(
+                    speed, [&](const Frame& f) {
+                      if (raw->admit_frame(f)) raw->pipeline->offer_frame(f);
+                    },
+                    [&] { return !raw->replay_stop.load(); });
+              }
+            },
+            [&](const std::string& what) { raw->set_camera_driver_state(SensorState::down, "replay: " + what); });
         // Frames are over: scans that still wait for one go on without.
         raw->pipeline->set_camera_live(false);
       });
@@ -267,18 +398,24 @@ std::unique_ptr<Daemon::Components> Daemon::build(const config::Config& config, 
     c->replay_thread = std::thread([raw = c.get(), speed = options_.replay_speed, passes = options_.replay_passes,
                                     pass_ns, dir = options_.replay_directory,
                                     first = std::make_shared<replay::LaserReplay>(std::move(replay).value())]() mutable {
-      std::shared_ptr<replay::LaserReplay> source = std::move(first);
-      for (int pass = 0; pass < passes && !raw->replay_stop; ++pass) {
-        if (pass > 0) {
-          auto reopened = replay::LaserReplay::open(dir);
-          if (!reopened) break;
-          source = std::make_shared<replay::LaserReplay>(std::move(reopened).value());
-          source->set_time_offset(pass * pass_ns);
-        }
-        source->run(
-            speed, [&](const Scan& scan) { raw->pipeline->offer_scan(scan); },
-            [&] { return !raw->replay_stop.load(); });
-      }
+      // A failure ends the replay where it happened, like the end of the recording.
+      guarded(
+          "laser replay",
+          [&] {
+            std::shared_ptr<replay::LaserReplay> source = std::move(first);
+            for (int pass = 0; pass < passes && !raw->replay_stop; ++pass) {
+              if (pass > 0) {
+                auto reopened = replay::LaserReplay::open(dir);
+                if (!reopened) break;
+                source = std::make_shared<replay::LaserReplay>(std::move(reopened).value());
+                source->set_time_offset(pass * pass_ns);
+              }
+              source->run(
+                  speed, [&](const Scan& scan) { raw->pipeline->offer_scan(scan); },
+                  [&] { return !raw->replay_stop.load(); });
+            }
+          },
+          [](const std::string&) {});
       raw->pipeline->end_of_input();
       raw->replay_done = true;
     });
@@ -308,12 +445,12 @@ std::unique_ptr<Daemon::Components> Daemon::build(const config::Config& config, 
   if (camera_configured) {
     camera::CameraCallbacks callbacks;
     callbacks.on_frame = [raw = c.get()](const Frame& frame) {
+      // Recorded whatever its size: a recording shows what the camera sent.
       if (raw->camera_recorder) raw->camera_recorder->on_frame(frame);
-      raw->pipeline->offer_frame(frame);
+      if (raw->admit_frame(frame)) raw->pipeline->offer_frame(frame);
     };
     callbacks.on_state = [raw = c.get()](SensorState state, std::string_view reason) {
-      raw->camera_state = state;
-      raw->pipeline->set_camera_live(state == SensorState::ok);
+      raw->set_camera_driver_state(state, reason);
       spdlog::info("camera {}: {}", to_string(state), reason);
     };
     if (options_.camera_factory) {
@@ -326,7 +463,7 @@ std::unique_ptr<Daemon::Components> Daemon::build(const config::Config& config, 
       }
       c->camera = std::move(made.camera);
     }
-    c->camera_state = SensorState::down;  // until the first frames arrive
+    c->set_camera_driver_state(SensorState::down, "opening the camera");  // until the first frames arrive
   }
   c->laser = std::make_unique<hokuyo::HokuyoDriver>(
       wiring::laser_driver_options(config), [raw = c.get()](const Scan& scan) { raw->pipeline->offer_scan(scan); },

@@ -2,10 +2,15 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include "ugvwatch/vision/frame_size.hpp"
+
 namespace ugvwatch::daemon {
 
-VisionStage::VisionStage(std::unique_ptr<vision::VisionDetector> detector, int extra_threads)
-    : detector_(std::move(detector)), workspaces_(static_cast<std::size_t>(std::max(0, extra_threads)) + 1) {
+VisionStage::VisionStage(std::unique_ptr<vision::VisionDetector> detector, config::CalibrationSettings calibration,
+                         int extra_threads)
+    : detector_(std::move(detector)),
+      calibration_(std::move(calibration)),
+      workspaces_(static_cast<std::size_t>(std::max(0, extra_threads)) + 1) {
   // The clusters of a scan are already spread over pipeline.workers threads; OpenCV's own thread
   // pool inside each HOG evaluation would only oversubscribe the cores.
   cv::setNumThreads(0);
@@ -25,9 +30,29 @@ void VisionStage::run_share(std::size_t slot) {
   for (;;) {
     const auto i = next_.fetch_add(1);
     if (i >= detections_.size()) return;
-    const auto result = detector_->classify(frame_, detections_[i].cluster, workspaces_[slot]);
-    p_camera_[i] = result.p_camera;
+    // This may run on a helper thread: nothing may leave it. The first error of a job is kept
+    // for classify() to rethrow on the pipeline thread; the other clusters still run.
+    try {
+      const auto result = active_->classify(frame_, detections_[i].cluster, workspaces_[slot]);
+      p_camera_[i] = result.p_camera;
+    } catch (...) {
+      std::lock_guard lock(mutex_);
+      if (!error_) error_ = std::current_exception();
+    }
   }
+}
+
+const vision::VisionDetector* VisionStage::detector_for(cv::Size size) {
+  if (size == detector_->camera().image_size()) return detector_.get();
+  if (scaled_ && size == scaled_->camera().image_size()) return scaled_.get();
+  if (refused_ && *refused_ == size) return nullptr;
+  const auto verdict = vision::judge_frame_size(detector_->camera().image_size(), size);
+  if (!verdict.accepted()) {
+    refused_ = size;
+    return nullptr;
+  }
+  scaled_ = detector_->with_camera(vision::CameraModel(vision::scale_calibration(calibration_, *verdict.scale), size));
+  return scaled_.get();
 }
 
 void VisionStage::worker(std::size_t slot) {
@@ -50,6 +75,8 @@ void VisionStage::worker(std::size_t slot) {
 
 void VisionStage::classify(const Frame& frame, std::span<const laser::LaserDetection> detections,
                            std::span<std::optional<double>> p_camera) {
+  active_ = detector_for(cv::Size(frame.width, frame.height));
+  if (active_ == nullptr) return;  // a refused size: no P_camera, the cycle is laser-only
   // A view of the frame's pixels: no copy.
   frame_ = cv::Mat(frame.height, frame.width, CV_8UC1, const_cast<std::uint8_t*>(frame.pixels.data()),
                    static_cast<std::size_t>(frame.stride));
@@ -70,6 +97,12 @@ void VisionStage::classify(const Frame& frame, std::span<const laser::LaserDetec
     std::unique_lock lock(mutex_);
     done_cv_.wait(lock, [&] { return busy_ == 0; });
   }
+  std::exception_ptr error;
+  {
+    std::lock_guard lock(mutex_);
+    error = std::exchange(error_, nullptr);
+  }
+  if (error) std::rethrow_exception(error);
 }
 
 }  // namespace ugvwatch::daemon

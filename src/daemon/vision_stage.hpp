@@ -1,13 +1,22 @@
 // The camera half of a cycle on the vision module: each laser cluster is projected into the
 // frame and classified (fixed window or adaptive pyramid). The clusters of a scan are spread over
 // the pipeline thread and `extra_threads` helpers, each with its own workspace.
+//
+// Frames of another size than the calibration's follow the rule of ugvwatch/vision/frame_size.hpp
+// (docs/cameras.md): an integer binning is classified with the intrinsics scaled, any other size
+// is not classified (the cycle is laser-only). An exception of the vision module on a helper
+// thread is caught there and rethrown from classify() on the pipeline thread, whose boundary turns
+// it into a laser-only cycle (docs/reliability.md): it never reaches std::terminate.
 #pragma once
 
 #include <condition_variable>
+#include <exception>
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "ugvwatch/pipeline/cycle.hpp"
@@ -17,7 +26,9 @@ namespace ugvwatch::daemon {
 
 class VisionStage final : public pipeline::CameraStage {
  public:
-  VisionStage(std::unique_ptr<vision::VisionDetector> detector, int extra_threads);
+  // `detector` is for frames of the calibration's size; `calibration` is what it was made from.
+  VisionStage(std::unique_ptr<vision::VisionDetector> detector, config::CalibrationSettings calibration,
+              int extra_threads);
   ~VisionStage() override;
   VisionStage(const VisionStage&) = delete;
   VisionStage& operator=(const VisionStage&) = delete;
@@ -28,8 +39,14 @@ class VisionStage final : public pipeline::CameraStage {
  private:
   void worker(std::size_t slot);
   void run_share(std::size_t slot);
+  // The detector for frames of `size`, or nullptr when that size is refused.
+  const vision::VisionDetector* detector_for(cv::Size size);
 
   std::unique_ptr<vision::VisionDetector> detector_;
+  config::CalibrationSettings calibration_;
+  std::unique_ptr<vision::VisionDetector> scaled_;  // for the last accepted size other than detector_'s
+  std::optional<cv::Size> refused_;                 // the last refused size (pipeline thread only)
+  const vision::VisionDetector* active_ = nullptr;  // the current job's detector
   std::vector<vision::RoiWorkspace> workspaces_;  // one per thread, the pipeline thread's last
   std::vector<std::thread> threads_;
 
@@ -44,6 +61,7 @@ class VisionStage final : public pipeline::CameraStage {
   std::span<const laser::LaserDetection> detections_;
   std::span<std::optional<double>> p_camera_;
   std::atomic<std::size_t> next_{0};
+  std::exception_ptr error_;  // the first exception of the current job, guarded by mutex_
 };
 
 }  // namespace ugvwatch::daemon

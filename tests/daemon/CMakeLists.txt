@@ -1,12 +1,17 @@
 ugvwatch_test(test_daemon SOURCES test_daemon_e2e.cpp test_daemon_systemd.cpp test_daemon_replay.cpp test_daemon_process.cpp test_daemon_camera.cpp test_daemon_faults.cpp
+  test_daemon_frame_size.cpp
   LIBS ugvwatch_daemon ugvwatch_sim_sources ugvwatch_output ugvwatch_sim_camera TIMEOUT 180)
 target_compile_definitions(test_daemon PRIVATE UGVWATCH_DAEMON_PATH="$<TARGET_FILE:ugvwatchd>")
 add_dependencies(test_daemon ugvwatchd)
 # The pedestrian sprites are cut out of OpenCV's sample video once and kept in the build tree.
 target_compile_definitions(test_daemon PRIVATE UGVWATCH_TEST_CACHE="${CMAKE_CURRENT_BINARY_DIR}/cache")
 # A GigE camera served on the loopback answers on its GVCP port, which only one camera can hold.
-ugvwatch_test(test_daemon_gige SOURCES test_daemon_gige.cpp
-  LIBS ugvwatch_daemon ugvwatch_sim_sources ugvwatch_output ugvwatch_sim_camera TIMEOUT 180
+ugvwatch_test(test_daemon_gige SOURCES test_daemon_gige.cpp test_daemon_gige_frame_size.cpp
+  LIBS ugvwatch_daemon ugvwatch_sim_sources ugvwatch_output ugvwatch_sim_camera ugvwatch_camera TIMEOUT 180
   RESOURCE_LOCK gige_loopback)
+# The frame size tests start ugvwatchd itself and probe the fake camera's GVCP port.
+target_compile_definitions(test_daemon_gige PRIVATE UGVWATCH_DAEMON_PATH="$<TARGET_FILE:ugvwatchd>")
+add_dependencies(test_daemon_gige ugvwatchd)
+target_include_directories(test_daemon_gige PRIVATE ${PROJECT_SOURCE_DIR}/drivers/camera)
 # A cache of its own: the two binaries may run at the same time and each writes its cache once.
 target_compile_definitions(test_daemon_gige PRIVATE UGVWATCH_TEST_CACHE="${CMAKE_CURRENT_BINARY_DIR}/cache-gige")
