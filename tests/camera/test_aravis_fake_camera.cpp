@@ -120,7 +120,7 @@ TEST_CASE("camera: aravis streams from the fake GigE camera, notices it die and 
   CHECK(cam.counters().conversion_errors == 0);
 }
 
-TEST_CASE("camera: a frame callback that throws leaves the aravis driver down with the reason; it streams again",
+TEST_CASE("camera: a frame callback that throws leaves the aravis driver down with the reason and it streams again",
           "[camera][aravis][fault]") {
   if (!on_path(kFakeCamera)) {
     WARN("skipped: " << kFakeCamera << " is not installed (Debian package aravis-tools)");

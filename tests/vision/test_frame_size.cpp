@@ -8,7 +8,7 @@
 using namespace ugvwatch;
 using namespace ugvwatch::vision;
 
-TEST_CASE("vision: frames of the calibration's size, or an integer binning of it, are used; others refused",
+TEST_CASE("vision: frames of the calibration's size, or an integer binning of it, are used and others refused",
           "[vision][frame_size]") {
   CHECK(judge_frame_size({752, 480}, {752, 480}).scale == FrameScale{1, 1});
   CHECK(judge_frame_size({4096, 4096}, {2048, 2048}).scale == FrameScale{1, 2});
