@@ -14,10 +14,10 @@ std::string ScipHandshake::resolve_steps(const SensorParameters& sensor) {
   const int first = steps_.first.value_or(sensor.first_step);
   const int last = steps_.last.value_or(sensor.last_step);
   if (first < sensor.first_step || last > sensor.last_step || first > last) {
-    return "steps " + std::to_string(first) + ".." + std::to_string(last) + " requested, but the sensor (" +
-           escape_bytes(sensor.model) + ") measures steps " + std::to_string(sensor.first_step) + ".." +
-           std::to_string(sensor.last_step) + " (PP: AMIN " + std::to_string(sensor.first_step) + ", AMAX " +
-           std::to_string(sensor.last_step) + "); set first_step/last_step within it, or leave them unset";
+    // What matters first: a heartbeat carries the first 120 bytes of it.
+    return "steps " + std::to_string(first) + ".." + std::to_string(last) + " requested, outside the sensor's PP (AMIN " +
+           std::to_string(sensor.first_step) + ", AMAX " + std::to_string(sensor.last_step) + ", " +
+           escape_bytes(sensor.model) + "): set first_step/last_step within it, or leave them unset";
   }
   request_.start_step = first;
   request_.end_step = last;

@@ -197,6 +197,7 @@ HeartbeatMessage parse_heartbeat(const Fields& f) {
   if (f.find("uptime_s") != nullptr) m.uptime_s = f.non_negative("uptime_s");
   m.send_errors = f.optional_count("send_errors");
   m.record_errors = f.optional_count("record_errors");
+  if (f.find("camera_reason") != nullptr) m.camera_reason = f.text("camera_reason");
   m.laser_reason = f.optional_text("laser_reason");
   m.laser_model = f.optional_text("laser_model");
   m.laser_model_crc32 = f.optional_text("laser_model_crc32");
