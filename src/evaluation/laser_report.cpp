@@ -115,15 +115,18 @@ void add_real_data(Report& report, const std::filesystem::path& out_dir, const L
   results.negatives.push_back(
       evaluate_negative(detector, load("negative_2_left_scan.jsonl.gz"), plan.real, &scores));
 
-  report.heading(2, "Trained on the simulator, tested on real scans");
-  report.paragraph("Model: `" + plan.model_name + "`.");
+  report.heading(2, "The model on the real recordings, cluster by cluster");
+  report.paragraph("Model: `" + plan.model_name +
+                   "`. When the model was trained on these recordings (the shipped one is), these figures are "
+                   "in-sample and say nothing of a new room: the held-out figures are those of the nested time folds "
+                   "(\"Real recordings: nested run/time folds\").");
   report.table(real_data_table(results, plan.real));
 
   DetPlot det;
   det.title = "DET, real scans (legs in the arc vs. clusters of the empty rooms and the arc)";
   det.min_miss = 1e-2;
   const std::vector<DetPoint> curve = det_curve(scores.scores, scores.labels);
-  det.series.push_back({"simulator-trained model", curve});
+  det.series.push_back({plan.model_name, curve});
   write_det_plot(out_dir / "det_real.png", det);
   std::size_t positives = 0;
   for (int l : scores.labels) positives += l > 0 ? 1 : 0;

@@ -35,13 +35,14 @@ std::optional<std::filesystem::path> sibling(const std::filesystem::path& dir, c
 // Contiguous time blocks of equal length over [first, last].
 std::size_t block_of(double t, double first, double last, std::size_t blocks) {
   if (!(last > first)) return 0;
-  const auto b = static_cast<std::size_t>(std::floor((t - first) / (last - first) * static_cast<double>(blocks)));
+  const auto b =
+      static_cast<std::size_t>(std::floor((t - first) / (last - first) * static_cast<double>(blocks)));
   return std::min(b, blocks - 1);
 }
 
 RealCorpusRecording segment_recording(const RealScanFile& file, bool people, const OccupancyMap* clutter,
-                                      const laser::SegmentationParams& segmentation, const RealCorpusOptions& o,
-                                      double first_t, double last_t) {
+                                      const laser::SegmentationParams& segmentation,
+                                      const RealCorpusOptions& o, double first_t, double last_t) {
   RealCorpusRecording out;
   out.name = stem_of(file.source);
   out.people = people;
@@ -69,8 +70,12 @@ RealCorpusRecording segment_recording(const RealScanFile& file, bool people, con
         sample.label = -1;
       } else {
         switch (label_cluster(c, labels, o.match_radius_m)) {
-          case ClusterLabel::human: sample.label = 1; break;
-          case ClusterLabel::not_human: sample.label = -1; break;
+          case ClusterLabel::human:
+            sample.label = 1;
+            break;
+          case ClusterLabel::not_human:
+            sample.label = -1;
+            break;
           case ClusterLabel::unknown:
             if (clutter != nullptr && clutter->is_static(c)) {
               sample.label = -1;
@@ -126,7 +131,8 @@ RealCorpus load_real_corpus(const std::filesystem::path& dir, const laser::Segme
     std::optional<OccupancyMap> clutter;
     if (people) {
       // The whole recording, not only its labelled scans, maps the clutter and spans its time.
-      if (const auto raw_path = sibling(dir, stem.substr(0, stem.size() - std::string_view("_extracted").size()))) {
+      if (const auto raw_path =
+              sibling(dir, stem.substr(0, stem.size() - std::string_view("_extracted").size()))) {
         const RealScanFile raw = read_real_scans(*raw_path);
         corpus.errors.insert(corpus.errors.end(), raw.errors.begin(), raw.errors.end());
         clutter.emplace(options.statics);
@@ -144,8 +150,9 @@ RealCorpus load_real_corpus(const std::filesystem::path& dir, const laser::Segme
         clusters += s.clusters.size();
         legs += s.legs.size();
       }
-      progress(fmt::format("real {}: {} scans, {} clusters, {} labelled legs, {} clutter clusters mined, {} left out",
-                           r.name, r.scans.size(), clusters, legs, r.mined_static, r.left_out));
+      progress(fmt::format(
+          "real {}: {} scans, {} clusters, {} labelled legs, {} clutter clusters mined, {} left out", r.name,
+          r.scans.size(), clusters, legs, r.mined_static, r.left_out));
     }
   }
   return corpus;
@@ -215,8 +222,10 @@ std::vector<DetPoint> ScanLevelScores::det() const {
     while (false_humans < empty.size() && empty[false_humans] >= t) ++false_humans;
     DetPoint p;
     p.threshold = t;
-    p.false_positive_rate = empty_scans ? static_cast<double>(false_humans) / static_cast<double>(empty_scans) : 0.0;
-    p.miss_rate = legs.empty() ? 0.0 : 1.0 - static_cast<double>(found_legs) / static_cast<double>(legs.size());
+    p.false_positive_rate =
+        empty_scans ? static_cast<double>(false_humans) / static_cast<double>(empty_scans) : 0.0;
+    p.miss_rate =
+        legs.empty() ? 0.0 : 1.0 - static_cast<double>(found_legs) / static_cast<double>(legs.size());
     out.push_back(p);
   }
   return out;

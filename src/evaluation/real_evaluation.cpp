@@ -109,7 +109,7 @@ FalseHumans evaluate_negative(laser::LaserDetector& detector, const RealScanFile
 Table real_data_table(const RealDataResults& results, const RealEvaluationSettings& settings) {
   Table t;
   t.name = "real_data";
-  t.title = "Trained on the simulator, tested on real scans";
+  t.title = "The model on the real recordings";
   t.columns = {"recording", "scans", "clusters", "measure", "value"};
   for (const auto& r : results.recall) {
     t.rows.push_back(

@@ -73,10 +73,12 @@ std::string RealTrainingRecipe::name() const {
   return fmt::format("sim {:g}:1, T = {}, {} splits", sim_per_real, rounds, splits);
 }
 
-RealTrainingRecipe paper_recipe() { return {1.0, 20, 2}; }
+RealTrainingRecipe paper_recipe() {
+  return {1.0, 20, 2};
+}
 
-laser::Model train_recipe(const LaserDataset& simulated, const LaserDataset& real, const RealTrainingRecipe& recipe,
-                          laser::FeatureSet set, std::uint64_t seed) {
+laser::Model train_recipe(const LaserDataset& simulated, const LaserDataset& real,
+                          const RealTrainingRecipe& recipe, laser::FeatureSet set, std::uint64_t seed) {
   const LaserDataset data = combined(simulated, real, recipe.sim_per_real);
   laser::TrainingParams params;
   params.feature_set = set;
@@ -106,10 +108,12 @@ RealFoldsResult run_real_folds(const RealFoldsPlan& plan, const ProgressFn& prog
   RealFoldsResult result;
   // The paper's recipe is always a candidate, so that it is compared at its own operating point.
   RealFoldsPlan with_paper = plan;
-  if (std::find(with_paper.recipes.begin(), with_paper.recipes.end(), paper_recipe()) == with_paper.recipes.end())
+  if (std::find(with_paper.recipes.begin(), with_paper.recipes.end(), paper_recipe()) ==
+      with_paper.recipes.end())
     with_paper.recipes.push_back(paper_recipe());
   const auto paper_of = [](const std::vector<RecipeScore>& scores) {
-    return std::find_if(scores.begin(), scores.end(), [](const RecipeScore& r) { return r.recipe == paper_recipe(); })
+    return std::find_if(scores.begin(), scores.end(),
+                        [](const RecipeScore& r) { return r.recipe == paper_recipe(); })
         ->threshold;
   };
   std::vector<std::size_t> all(plan.corpus->blocks);
@@ -132,9 +136,10 @@ RealFoldsResult run_real_folds(const RealFoldsPlan& plan, const ProgressFn& prog
     held.paper_scores = score_corpus(*plan.corpus, BlockFilter::just(k), paper);
     held.paper_threshold = paper_of(held.inner);
     if (progress) {
-      progress(fmt::format("outer fold {}: chose {} at threshold {:.3f}: held out, found {:.3f}, {:.3f} false "
-                           "humans per scan",
-                           k, held.chosen.name(), held.threshold, held.found(), held.false_per_scan()));
+      progress(
+          fmt::format("outer fold {}: chose {} at threshold {:.3f}: held out, found {:.3f}, {:.3f} false "
+                      "humans per scan",
+                      k, held.chosen.name(), held.threshold, held.found(), held.false_per_scan()));
     }
     result.outer.push_back(std::move(held));
   }

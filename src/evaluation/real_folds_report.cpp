@@ -9,12 +9,14 @@ namespace ugvwatch::evaluation {
 namespace {
 
 std::string count_of(const ScanLevelScores& s, double threshold) {
-  const auto found = static_cast<std::size_t>(s.found(threshold) * static_cast<double>(s.leg_best.size()) + 0.5);
+  const auto found =
+      static_cast<std::size_t>(s.found(threshold) * static_cast<double>(s.leg_best.size()) + 0.5);
   return fmt::format("{:.3f} ({}/{})", s.found(threshold), found, s.leg_best.size());
 }
 
 std::string false_of(const ScanLevelScores& s, double threshold) {
-  const auto n = static_cast<std::size_t>(s.false_per_scan(threshold) * static_cast<double>(s.empty_scans) + 0.5);
+  const auto n =
+      static_cast<std::size_t>(s.false_per_scan(threshold) * static_cast<double>(s.empty_scans) + 0.5);
   return fmt::format("{:.3f} ({} in {} scans)", s.false_per_scan(threshold), n, s.empty_scans);
 }
 
@@ -24,8 +26,14 @@ Table real_folds_table(const RealFoldsResult& result, double target) {
   Table t;
   t.name = "real_folds";
   t.title = "Real recordings, held-out time blocks (nested folds; through the daemon's measure)";
-  t.columns = {"held-out block", "recipe (inner folds)", "threshold", "legs found", "false humans per empty-room scan",
-               "paper recipe: threshold", "legs found", "false per scan"};
+  t.columns = {"held-out block",
+               "recipe (inner folds)",
+               "threshold",
+               "legs found",
+               "false humans per empty-room scan",
+               "paper recipe: threshold",
+               "legs found",
+               "false per scan"};
   for (const auto& b : result.outer) {
     t.rows.push_back({std::to_string(b.block + 1), b.chosen.name(), fmt::format("{:.3f}", b.threshold),
                       count_of(b.scores, b.threshold), false_of(b.scores, b.threshold),
@@ -44,18 +52,26 @@ Table real_folds_table(const RealFoldsResult& result, double target) {
     paper_found += static_cast<std::size_t>(b.paper_scores.found(b.paper_threshold) * n + 0.5);
     paper_false += static_cast<std::size_t>(b.paper_scores.false_per_scan(b.paper_threshold) * e + 0.5);
   }
-  const auto ratio = [](std::size_t a, std::size_t b) { return b ? static_cast<double>(a) / static_cast<double>(b) : 0.0; };
+  const auto ratio = [](std::size_t a, std::size_t b) {
+    return b ? static_cast<double>(a) / static_cast<double>(b) : 0.0;
+  };
   t.rows.push_back({"all", "", "", fmt::format("{:.3f} ({}/{})", ratio(found, legs), found, legs),
                     fmt::format("{:.3f} ({} in {} scans)", ratio(falses, scans), falses, scans), "",
                     fmt::format("{:.3f} ({}/{})", ratio(paper_found, legs), paper_found, legs),
                     fmt::format("{:.3f} ({} in {} scans)", ratio(paper_false, scans), paper_false, scans)});
   t.note = fmt::format(
-      "Each block is a contiguous stretch of time of every real recording; the model of a row never saw its block "
-      "(nor any scan of it). The recipe and the threshold were chosen on inner folds over the other blocks only: the "
-      "lowest threshold at which the pooled inner held-out scores give at most {:.3f} false humans per empty-room "
-      "scan, and among recipes the one that then finds most legs; the paper's recipe (T = 20, two-split trees, "
-      "simulated and real clusters 1:1) at its own threshold chosen the same way. A leg counts as found when a cluster with P_laser "
-      ">= threshold has its centroid within {:.1f} m of it (a reported human in the datagrams). Shipped model: {} at "
+      "Each block is a contiguous stretch of time of every real recording; the model of a row never saw its "
+      "block "
+      "(nor any scan of it). The recipe and the threshold were chosen on inner folds over the other blocks "
+      "only: the "
+      "lowest threshold at which the pooled inner held-out scores give at most {:.3f} false humans per "
+      "empty-room "
+      "scan, and among recipes the one that then finds most legs; the paper's recipe (T = 20, two-split "
+      "trees, "
+      "simulated and real clusters 1:1) at its own threshold chosen the same way. A leg counts as found when "
+      "a cluster with P_laser "
+      ">= threshold has its centroid within {:.1f} m of it (a reported human in the datagrams). Shipped "
+      "model: {} at "
       "threshold {:.3f}, chosen the same way over all blocks.",
       target, kFoundRadiusM, result.chosen.name(), result.threshold);
   return t;
@@ -71,8 +87,10 @@ Table real_recipes_table(const RealFoldsResult& result, double target) {
                       fmt::format("{:.3f}", r.false_per_scan)});
   }
   t.note = fmt::format(
-      "sim R:1: R simulated clusters per real training cluster (evenly spaced over the simulated runs); T: boosting "
-      "rounds; splits per tree. Each threshold is the lowest giving at most {:.3f} false humans per scan on the "
+      "sim R:1: R simulated clusters per real training cluster (evenly spaced over the simulated runs); T: "
+      "boosting "
+      "rounds; splits per tree. Each threshold is the lowest giving at most {:.3f} false humans per scan on "
+      "the "
       "pooled held-out blocks.",
       target);
   return t;

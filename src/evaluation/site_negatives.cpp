@@ -24,8 +24,8 @@ SiteNegatives mine_site_negatives(std::span<const Scan> scans, const laser::Segm
         ++out.left_out;
         continue;
       }
-      out.negatives.add(laser::detail::compute_basis_features(c.points, laser::BasisMask{}.set(), scratch), c.range_m,
-                        -1, {run, static_cast<std::uint32_t>(s)});
+      out.negatives.add(laser::detail::compute_basis_features(c.points, laser::BasisMask{}.set(), scratch),
+                        c.range_m, -1, {run, static_cast<std::uint32_t>(s)});
     }
   }
   return out;

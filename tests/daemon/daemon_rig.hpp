@@ -19,10 +19,19 @@
 
 namespace ugvwatch::testing {
 
+// The shipped model: trained on real recordings, at the shipped laser_model.threshold.
 inline std::string shipped_laser_model() {
-  if (const char* override = std::getenv("UGVWATCH_TEST_LASER_MODEL")) return override;
   return (std::filesystem::path(UGVWATCH_SOURCE_DIR) / "models" / "laser-model.txt").string();
 }
+
+// The simulator's model (trained on simulated UTM-30LX-EW scenes only) and its operating point:
+// what the tests of the daemon's mechanics on simulated scenes run with, so that they do not
+// depend on how the real-data model does on simulated people (docs/evaluation.md).
+inline std::string simulator_laser_model() {
+  if (const char* override = std::getenv("UGVWATCH_TEST_LASER_MODEL")) return override;
+  return (std::filesystem::path(UGVWATCH_SOURCE_DIR) / "models" / "laser-model-sim.txt").string();
+}
+inline constexpr const char* kSimulatorModelThreshold = "0.5";
 
 class UdpCollector {
  public:
@@ -61,9 +70,13 @@ inline config::Config daemon_config(std::uint16_t laser_port, std::uint16_t alar
       "laser.address=\"tcp://127.0.0.1:" + std::to_string(laser_port) + "\"",
       "camera.backend=\"none\"",
       "alarm.destinations=[\"127.0.0.1:" + std::to_string(alarm_port) + "\"]",
-      "laser_model.path=\"" + shipped_laser_model() + "\"",
+      "laser_model.path=\"" + simulator_laser_model() + "\"",
+      std::string("laser_model.threshold=") + kSimulatorModelThreshold,
       "laser.reconnect_backoff_min_ms=20",
   };
+  // A model under evaluation comes with its own operating point.
+  if (const char* threshold = std::getenv("UGVWATCH_TEST_LASER_THRESHOLD"))
+    sets.push_back("laser_model.threshold=" + std::string(threshold));
   sets.insert(sets.end(), extra.begin(), extra.end());
   auto config = config::config_from_overrides(sets);
   if (!config) throw std::runtime_error(config.error_text());

@@ -29,14 +29,15 @@ TEST_CASE("daemon: simulated sensor to UDP datagrams that match the ground truth
   const auto boot_ns = realtime_ns();
   sim::SimulatedSensor sensor({}, std::make_unique<sim::SceneScanSource>(kScene, kSeed));
   sensor.start();
-  testing::DaemonThread daemon({}, testing::daemon_config(sensor.port(), alarms.port(), {"alarm.send_empty=true"}));
+  const auto config = testing::daemon_config(sensor.port(), alarms.port(), {"alarm.send_empty=true"});
+  testing::DaemonThread daemon({}, config);
   daemon.start();
   const auto messages = alarms.collect(4s);
   CHECK(daemon.stop() == 0);
 
   sim::SceneSimulator truth(kScene, kSeed);
   // The same model run offline on the very scans the simulator sent: what the daemon must report.
-  laser::LaserDetector offline(laser::load_model(testing::shipped_laser_model()));
+  laser::LaserDetector offline(laser::load_model(testing::simulator_laser_model()));
   std::size_t detections = 0, heartbeats = 0, visible = 0, found = 0, humans = 0, matched = 0, identical = 0;
   std::uint64_t last_seq = 0;
   bool first = true;
@@ -70,7 +71,8 @@ TEST_CASE("daemon: simulated sensor to UDP datagrams that match the ground truth
     };
     std::vector<laser::LaserDetection> expected;
     for (const auto& e : offline.detect(scene.scan)) {
-      if (e.probability >= 0.5) expected.push_back(e);
+      // Without a camera, a cluster is a human at the laser's own operating point.
+      if (e.probability >= config.laser_model.threshold) expected.push_back(e);
     }
     // The datagram may list humans in another order (nearest first): compare as sets.
     bool same = expected.size() == d.humans.size();

@@ -50,7 +50,8 @@ Replayed replay_with(const Recording& recording, const std::vector<std::string>&
   std::vector<std::string> argv = {UGVWATCH_DAEMON_PATH, "--replay", recording.dir.string(), "--replay-speed", "0"};
   std::vector<std::string> all = {"camera.backend=\"aravis\"",
                                   "alarm.destinations=[\"127.0.0.1:" + std::to_string(alarms.port()) + "\"]",
-                                  "alarm.send_empty=true", "laser_model.path=\"" + testing::shipped_laser_model() + "\"",
+                                  "alarm.send_empty=true", "laser_model.path=\"" + testing::simulator_laser_model() + "\"",
+                                  std::string("laser_model.threshold=") + testing::kSimulatorModelThreshold,
                                   // Fused by "max", every human the laser reports stays reported and
                                   // carries its P_camera when the camera saw it.
                                   "fusion.rule=\"max\""};

@@ -62,7 +62,8 @@ Run run_daemon(const std::vector<std::string>& sets) {
                                   "camera.backend=\"aravis\"", "camera.id=\"127.0.0.1\"", "camera.fps=20.0",
                                   "alarm.destinations=[\"127.0.0.1:" + std::to_string(alarms.port()) + "\"]",
                                   "alarm.send_empty=true", "alarm.heartbeat_hz=2.0",
-                                  "laser_model.path=\"" + testing::shipped_laser_model() + "\""};
+                                  "laser_model.path=\"" + testing::simulator_laser_model() + "\"",
+                                  std::string("laser_model.threshold=") + testing::kSimulatorModelThreshold};
   all.insert(all.end(), sets.begin(), sets.end());
   for (const auto& s : all) {
     argv.push_back("--set");

@@ -49,7 +49,8 @@ std::vector<std::string> daemon_argv(const std::string& laser, std::uint16_t ala
           "--set", "laser.address=\"" + laser + "\"",
           "--set", "camera.backend=\"none\"",
           "--set", "alarm.destinations=[\"127.0.0.1:" + std::to_string(alarm_port) + "\"]",
-          "--set", "laser_model.path=\"" + testing::shipped_laser_model() + "\"",
+          "--set", "laser_model.path=\"" + testing::simulator_laser_model() + "\"",
+          "--set", std::string("laser_model.threshold=") + testing::kSimulatorModelThreshold,
           "--set", "laser.reconnect_backoff_min_ms=20"};
 }
 

@@ -45,7 +45,7 @@ std::string config_text(std::uint16_t laser_port, std::uint16_t alarm_port, cons
   return "[laser]\naddress = \"tcp://127.0.0.1:" + std::to_string(laser_port) +
          "\"\n[camera]\nbackend = \"none\"\n[fusion]\nrule = \"" + rule + "\"\n[alarm]\ndestinations = [\"127.0.0.1:" +
          std::to_string(alarm_port) + "\"]\nsend_empty = true\n[laser_model]\npath = \"" +
-         testing::shipped_laser_model() + "\"\n";
+         testing::simulator_laser_model() + "\"\nthreshold = " + testing::kSimulatorModelThreshold + "\n";
 }
 
 std::size_t count_with_rule(const std::vector<output::AlarmMessage>& messages, const std::string& rule) {
@@ -238,7 +238,8 @@ TEST_CASE("ugvwatchd: SIGTERM in the middle of a full-speed replay with the visi
   testing::ChildProcess daemon({UGVWATCH_DAEMON_PATH, "--replay", dir.string(), "--replay-speed", "0",
                                 "--replay-passes", "1000", "--set", "camera.backend=\"aravis\"", "--set",
                                 "camera.fps=30.0", "--set", "alarm.destinations=[\"127.0.0.1:9\"]", "--set",
-                                "laser_model.path=\"" + testing::shipped_laser_model() + "\""});
+                                "laser_model.path=\"" + testing::simulator_laser_model() + "\"", "--set",
+                                std::string("laser_model.threshold=") + testing::kSimulatorModelThreshold});
   REQUIRE(daemon.started());
   REQUIRE(daemon.wait_for_stderr("running", 10s));
   std::this_thread::sleep_for(1500ms);

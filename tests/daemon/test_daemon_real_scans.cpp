@@ -3,11 +3,10 @@
 // detection datagram whose humans are exactly the clusters the laser detector, run on the scan by
 // itself, finds at laser_model.threshold. This ties the daemon's datagrams to the scan-level measure
 // the evaluation reports.
-#include <catch2/catch.hpp>
-
 #include <unistd.h>
 
 #include <algorithm>
+#include <catch2/catch.hpp>
 
 #include "daemon_rig.hpp"
 #include "ugvwatch/evaluation/real_scans.hpp"
@@ -22,8 +21,10 @@ using namespace ugvwatch;
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
-TEST_CASE("daemon: real scans replayed report per scan what the laser detector finds", "[daemon][replay][real]") {
-  const auto dir = evaluation::real_laser_dir(fs::path(UGVWATCH_SOURCE_DIR) / ".." / "shared" / "data" / "real-laser");
+TEST_CASE("daemon: real scans replayed report per scan what the laser detector finds",
+          "[daemon][replay][real]") {
+  const auto dir =
+      evaluation::real_laser_dir(fs::path(UGVWATCH_SOURCE_DIR) / ".." / "shared" / "data" / "real-laser");
   if (!dir) {
     WARN("real laser recordings not found: set UGVWATCH_REAL_LASER_DIR; test skipped");
     return;
@@ -33,7 +34,8 @@ TEST_CASE("daemon: real scans replayed report per scan what the laser detector f
   file.scans.resize(60);
   std::vector<Scan> scans;
   for (const auto& s : file.scans) scans.push_back(s.scan);
-  const auto sensor = sim::parameters_for_scans(scans[0].geometry, scans[0].ranges_mm.size(), 7.5, "real-scans");
+  const auto sensor =
+      sim::parameters_for_scans(scans[0].geometry, scans[0].ranges_mm.size(), 7.5, "real-scans");
   REQUIRE(sensor);
   CHECK(sensor->angular_resolution == 1024);
   CHECK(sensor->first_step == 128);

@@ -2,7 +2,6 @@
 // laser's address and the alarm destination set; against the UTM-30LX-EW and against another
 // Hokuyo whose PP reports other steps (docs/reliability.md, "Sensor and model setup").
 #include <catch2/catch.hpp>
-
 #include <csignal>
 #include <regex>
 
@@ -42,8 +41,12 @@ std::unique_ptr<sim::SimulatedSensor> start_sensor(const hokuyo::SensorParameter
 
 std::vector<std::string> newcomer_command(std::uint16_t laser_port, std::uint16_t alarm_port,
                                           std::vector<std::string> more = {}) {
-  std::vector<std::string> argv = {UGVWATCH_DAEMON_PATH, "--config", kShippedConfig, "--set",
-                                   "laser.address=\"tcp://127.0.0.1:" + std::to_string(laser_port) + "\"", "--set",
+  std::vector<std::string> argv = {UGVWATCH_DAEMON_PATH,
+                                   "--config",
+                                   kShippedConfig,
+                                   "--set",
+                                   "laser.address=\"tcp://127.0.0.1:" + std::to_string(laser_port) + "\"",
+                                   "--set",
                                    "alarm.destinations=[\"127.0.0.1:" + std::to_string(alarm_port) + "\"]"};
   for (auto& m : more) {
     argv.push_back("--set");
@@ -62,7 +65,8 @@ std::vector<T> only(const std::vector<output::AlarmMessage>& messages) {
 
 }  // namespace
 
-TEST_CASE("ugvwatchd from the build tree with the shipped config finds its model and names it", "[daemon][process]") {
+TEST_CASE("ugvwatchd from the build tree with the shipped config finds its model and names it",
+          "[daemon][process]") {
   auto sensor = start_sensor(sim::utm30lx_ew_parameters());
   testing::UdpCollector alarms;
   testing::ChildProcess daemon(newcomer_command(sensor->port(), alarms.port()));
@@ -77,8 +81,9 @@ TEST_CASE("ugvwatchd from the build tree with the shipped config finds its model
   CHECK_FALSE(hb.laser_reason);
   REQUIRE(hb.laser_model);
   // The build tree's copy: build/share/ugvwatch/ beside build/bin/.
-  const auto expected = (fs::path(UGVWATCH_DAEMON_PATH).parent_path().parent_path() / "share" / "ugvwatch" /
-                         "laser-model.txt").lexically_normal();
+  const auto expected =
+      (fs::path(UGVWATCH_DAEMON_PATH).parent_path().parent_path() / "share" / "ugvwatch" / "laser-model.txt")
+          .lexically_normal();
   CHECK(fs::equivalent(*hb.laser_model, expected));
   REQUIRE(hb.laser_model_crc32);
   CHECK(std::regex_match(*hb.laser_model_crc32, std::regex("[0-9a-f]{8}")));
@@ -119,12 +124,14 @@ TEST_CASE("ugvwatchd streams from a 1024-step Hokuyo (PP: AMIN 128, AMAX 895) wi
   CHECK(daemon.err().find("streaming steps 128..895 of the URG-1024-TEST") != std::string::npos);
 }
 
-TEST_CASE("ugvwatchd: steps outside the sensor's PP range: one clear error, laser down with the reason, alive",
-          "[daemon][process][fault]") {
+TEST_CASE(
+    "ugvwatchd: steps outside the sensor's PP range: one clear error, laser down with the reason, alive",
+    "[daemon][process][fault]") {
   auto sensor = start_sensor(urg_1024());
   testing::UdpCollector alarms;
-  testing::ChildProcess daemon(newcomer_command(sensor->port(), alarms.port(),
-                                                {"laser.first_step=0", "laser.last_step=1080", "alarm.heartbeat_hz=5.0"}));
+  testing::ChildProcess daemon(
+      newcomer_command(sensor->port(), alarms.port(),
+                       {"laser.first_step=0", "laser.last_step=1080", "alarm.heartbeat_hz=5.0"}));
   REQUIRE(daemon.started());
   const auto messages = alarms.collect(2500ms);
   CHECK(only<output::DetectionMessage>(messages).empty());
@@ -133,7 +140,8 @@ TEST_CASE("ugvwatchd: steps outside the sensor's PP range: one clear error, lase
   const auto& hb = heartbeats.back();
   CHECK(hb.laser == SensorState::down);
   REQUIRE(hb.laser_reason);
-  CHECK_THAT(*hb.laser_reason, Catch::Contains("steps 0..1080 requested") && Catch::Contains("AMIN 128, AMAX 895"));
+  CHECK_THAT(*hb.laser_reason,
+             Catch::Contains("steps 0..1080 requested") && Catch::Contains("AMIN 128, AMAX 895"));
   // Retried at the slowest back-off, not in a tight loop: one handshake so far in 2.5 s.
   CHECK(sensor->counters().connections == 1);
   ::kill(daemon.pid(), SIGTERM);

@@ -31,7 +31,7 @@ std::shared_ptr<const vision::synthesis::SpriteLibrary> sprites() {
 ev::FusionSetup setup(std::size_t threads) {
   ev::FusionSetup s;
   s.laser_model =
-      laser::load_model(std::filesystem::path(UGVWATCH_SOURCE_DIR) / "models" / "laser-model.txt");
+      laser::load_model(std::filesystem::path(UGVWATCH_SOURCE_DIR) / "models" / "laser-model-sim.txt");
   const config::Config defaults;
   s.segmentation = wiring::segmentation_params(defaults.segmentation);
   s.calibration = defaults.calibration;

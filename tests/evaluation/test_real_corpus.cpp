@@ -2,7 +2,6 @@
 // and the scan-level measures (legs found, false humans per empty-room scan) that the daemon's
 // datagrams give.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -38,8 +37,10 @@ std::string scan_line(double t, const std::vector<Point2>& legs, bool label) {
     }
     ranges += (i ? "," : "") + std::to_string(r);
   }
-  std::string out = "{\"t\": " + std::to_string(t) + ", \"angle_min\": -2.356194490192345, \"angle_increment\": " +
-                    std::to_string(kIncrement) + ", \"range_min\": 0.02, \"range_max\": 11.0, \"ranges\": [" + ranges + "]";
+  std::string out =
+      "{\"t\": " + std::to_string(t) +
+      ", \"angle_min\": -2.356194490192345, \"angle_increment\": " + std::to_string(kIncrement) +
+      ", \"range_min\": 0.02, \"range_max\": 11.0, \"ranges\": [" + ranges + "]";
   if (label) {
     out += ", \"legs\": [";
     for (std::size_t i = 0; i < legs.size(); ++i)
@@ -59,7 +60,8 @@ void write_people(const std::filesystem::path& dir, int scans) {
     raw << scan_line(100.0 + k * 0.1, objects, false);
     // Labels name the legs in the arc only; the post is outside it.
     std::string line = scan_line(100.0 + k * 0.1, objects, false);
-    line.insert(line.size() - 2, ", \"legs\": [[" + std::to_string(leg.x) + ", " + std::to_string(leg.y) + "]]");
+    line.insert(line.size() - 2,
+                ", \"legs\": [[" + std::to_string(leg.x) + ", " + std::to_string(leg.y) + "]]");
     extracted << line;
   }
 }
@@ -74,8 +76,9 @@ TEST_CASE("occupancy map: fixed clutter is static, a walker is not", "[evaluatio
   scan.geometry.min_range_mm = 20;
   scan.geometry.max_range_mm = 30000;
   for (int k = 0; k < 20; ++k) {
-    scan.ranges_mm.assign(101, 3000);           // a wall-like arc at 3 m, always there
-    for (int i = 0; i < 5; ++i) scan.ranges_mm[static_cast<std::size_t>(k * 5 + i)] = 1500;  // a walker sweeping
+    scan.ranges_mm.assign(101, 3000);  // a wall-like arc at 3 m, always there
+    for (int i = 0; i < 5; ++i)
+      scan.ranges_mm[static_cast<std::size_t>(k * 5 + i)] = 1500;  // a walker sweeping
     map.add(scan);
   }
   CHECK(map.scans() == 20);
@@ -84,9 +87,10 @@ TEST_CASE("occupancy map: fixed clutter is static, a walker is not", "[evaluatio
       {0, 1, 2}, {ugvwatch::laser::point_from_polar(1.5, -0.5), ugvwatch::laser::point_from_polar(1.5, -0.49),
                   ugvwatch::laser::point_from_polar(1.5, -0.48)});
   CHECK_FALSE(map.is_static(walker));
-  const auto wall = ugvwatch::laser::make_cluster(
-      {50, 51, 52}, {ugvwatch::laser::point_from_polar(3.0, 0.0), ugvwatch::laser::point_from_polar(3.0, 0.01),
-                     ugvwatch::laser::point_from_polar(3.0, 0.02)});
+  const auto wall =
+      ugvwatch::laser::make_cluster({50, 51, 52}, {ugvwatch::laser::point_from_polar(3.0, 0.0),
+                                                   ugvwatch::laser::point_from_polar(3.0, 0.01),
+                                                   ugvwatch::laser::point_from_polar(3.0, 0.02)});
   CHECK(map.is_static(wall));
 }
 
@@ -158,12 +162,14 @@ TEST_CASE("scan-level scores: legs found within 0.5 m, false humans per empty sc
   }
 }
 
-TEST_CASE("real folds: no held-out block is ever trained on, and training is deterministic", "[evaluation][real]") {
+TEST_CASE("real folds: no held-out block is ever trained on, and training is deterministic",
+          "[evaluation][real]") {
   const TempDir dir;
   write_people(dir.path(), 60);
   {
     std::ofstream neg(dir.path() / "negative_1.jsonl");
-    for (int k = 0; k < 60; ++k) neg << scan_line(500.0 + k * 0.1, {{1.5, 0.3 + 0.01 * k}, {3.0, -1.0}}, false);
+    for (int k = 0; k < 60; ++k)
+      neg << scan_line(500.0 + k * 0.1, {{1.5, 0.3 + 0.01 * k}, {3.0, -1.0}}, false);
   }
   ev::RealCorpusOptions options;
   options.blocks = 3;

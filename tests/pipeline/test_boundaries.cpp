@@ -47,7 +47,7 @@ class Collector final : public pipeline::CycleSink {
 
 TEST_CASE("pipeline: a camera stage or a sink that throws costs that cycle's vision or that cycle but not the thread",
           "[pipeline][fault]") {
-  auto model = laser::load_model(std::string(UGVWATCH_SOURCE_DIR) + "/models/laser-model.txt");
+  auto model = laser::load_model(std::string(UGVWATCH_SOURCE_DIR) + "/models/laser-model-sim.txt");
   pipeline::PipelineOptions options;
   options.timing = pipeline::Timing::replay;
   Collector sink;

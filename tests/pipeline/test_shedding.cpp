@@ -45,7 +45,7 @@ struct Outcome {
 
 // 3 s of scans at 40 Hz into a pipeline whose every cycle takes an extra 60 ms.
 Outcome run(config::ShedPolicy policy) {
-  auto model = laser::load_model(std::string(UGVWATCH_SOURCE_DIR) + "/models/laser-model.txt");
+  auto model = laser::load_model(std::string(UGVWATCH_SOURCE_DIR) + "/models/laser-model-sim.txt");
   pipeline::PipelineOptions options;
   options.shed_policy = policy;
   Collector sink;
@@ -172,7 +172,7 @@ struct BacklogOutcome {
 // Scan 0 (with its frame) goes into a cycle that is held; scans 1..5 (each with its frame) queue
 // up behind it; then the cycle finishes and the policy meets a backlog of five.
 BacklogOutcome run_with_backlog(config::ShedPolicy policy) {
-  auto model = laser::load_model(std::string(UGVWATCH_SOURCE_DIR) + "/models/laser-model.txt");
+  auto model = laser::load_model(std::string(UGVWATCH_SOURCE_DIR) + "/models/laser-model-sim.txt");
   pipeline::PipelineOptions options;
   options.shed_policy = policy;
   CycleRecorder sink;

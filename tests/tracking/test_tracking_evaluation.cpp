@@ -13,7 +13,7 @@ using namespace ugvwatch::tracking;
 namespace {
 
 laser::Model shipped_model() {
-  return laser::load_model(std::string(UGVWATCH_SOURCE_DIR) + "/models/laser-model.txt");
+  return laser::load_model(std::string(UGVWATCH_SOURCE_DIR) + "/models/laser-model-sim.txt");
 }
 
 TrackingEvaluationSettings default_settings() {

@@ -109,7 +109,9 @@ enum class LaserFeatureSet { basis, basis_dist, proposed };
 struct LaserModelSettings {
   // Unset: the installed model, looked for beside the executable (docs/configuration.md).
   std::optional<std::string> path;
-  double threshold = 0.5;                                   // P_laser at or above: human (laser alone)
+  // P_laser at or above: human (laser alone). The operating point measured on held-out real
+  // recordings (docs/evaluation.md); tools/evaluate --retrain writes it into the shipped file.
+  double threshold = 0.846;
   int rounds = 20;                                          // boosting rounds T (training)
   LaserFeatureSet feature_set = LaserFeatureSet::proposed;  // (training)
   friend bool operator==(const LaserModelSettings&, const LaserModelSettings&) = default;

@@ -36,7 +36,7 @@ struct RealClusterSample {
   laser::BasisFeatures basis{};
   double distance_m = 0.0;
   laser::Point2 centroid;
-  int label = 0;  // +1 person, -1 not a person, 0 unknown (never trained on)
+  int label = 0;        // +1 person, -1 not a person, 0 unknown (never trained on)
   bool in_arc = false;  // in the people-only arc of a recording with people
 };
 
@@ -51,8 +51,8 @@ struct RealCorpusRecording {
   std::string name;
   bool people = true;  // false: an empty-room recording
   std::vector<RealCorpusScan> scans;
-  std::size_t mined_static = 0;    // clusters outside the arc taken as fixed clutter
-  std::size_t left_out = 0;        // clusters outside the arc left out (they move or are rare)
+  std::size_t mined_static = 0;  // clusters outside the arc taken as fixed clutter
+  std::size_t left_out = 0;      // clusters outside the arc left out (they move or are rare)
 };
 
 struct RealCorpusOptions {
@@ -72,14 +72,17 @@ struct RealCorpus {
 // `negative_*.jsonl[.gz]` of `dir`, in name order. Throws std::invalid_argument when it holds none.
 [[nodiscard]] RealCorpus load_real_corpus(const std::filesystem::path& dir,
                                           const laser::SegmentationParams& segmentation,
-                                          const RealCorpusOptions& options = {}, const ProgressFn& progress = {});
+                                          const RealCorpusOptions& options = {},
+                                          const ProgressFn& progress = {});
 
 // Which time blocks a use takes: all, or all but one (training of a fold), or one (its test).
 struct BlockFilter {
   std::optional<std::size_t> only;
   std::vector<std::size_t> except;
   [[nodiscard]] static BlockFilter just(std::size_t block) { return {block, {}}; }
-  [[nodiscard]] static BlockFilter all_but(std::vector<std::size_t> blocks) { return {std::nullopt, std::move(blocks)}; }
+  [[nodiscard]] static BlockFilter all_but(std::vector<std::size_t> blocks) {
+    return {std::nullopt, std::move(blocks)};
+  }
   [[nodiscard]] bool takes(std::size_t block) const {
     return (!only || block == *only) && std::find(except.begin(), except.end(), block) == except.end();
   }
@@ -94,14 +97,14 @@ struct BlockFilter {
 // labelled leg the highest P of a cluster whose centroid lies within kFoundRadiusM, and the P of
 // every cluster of the empty-room scans.
 struct ScanLevelScores {
-  std::vector<double> leg_best;     // -1 where no cluster lies near the leg
-  std::vector<double> empty_p;      // clusters of empty-room scans
+  std::vector<double> leg_best;  // -1 where no cluster lies near the leg
+  std::vector<double> empty_p;   // clusters of empty-room scans
   std::size_t empty_scans = 0;
   std::vector<double> arc_negative_p;  // non-person clusters in the arc of the people recordings
   std::size_t people_scans = 0;
 
   void append(const ScanLevelScores& other);
-  [[nodiscard]] double found(double threshold) const;            // share of legs found
+  [[nodiscard]] double found(double threshold) const;           // share of legs found
   [[nodiscard]] double false_per_scan(double threshold) const;  // humans per empty-room scan
   // The lowest threshold (of the scores seen) at which false_per_scan <= target; 1 if none.
   [[nodiscard]] double threshold_for_false_rate(double target) const;

@@ -34,13 +34,14 @@ struct RealTrainingRecipe {
 
 // Deterministic: the simulated samples kept are an evenly spaced subset, the rest as train_model.
 [[nodiscard]] laser::Model train_recipe(const LaserDataset& simulated, const LaserDataset& real,
-                                        const RealTrainingRecipe& recipe, laser::FeatureSet set, std::uint64_t seed);
+                                        const RealTrainingRecipe& recipe, laser::FeatureSet set,
+                                        std::uint64_t seed);
 
 struct RealFoldsPlan {
   const LaserDataset* simulated = nullptr;
   const RealCorpus* corpus = nullptr;
   std::vector<RealTrainingRecipe> recipes;  // the paper's is added when missing
-  double target_false_per_scan = 0.05;  // the operating point chosen on inner folds
+  double target_false_per_scan = 0.05;      // the operating point chosen on inner folds
   laser::FeatureSet feature_set = laser::FeatureSet::proposed;
   std::uint64_t seed = 1;
 };
@@ -56,8 +57,8 @@ struct HeldOutBlock {
   std::size_t block = 0;
   std::vector<RecipeScore> inner;  // every recipe, on the inner folds of this outer fold
   RealTrainingRecipe chosen;
-  double threshold = 1.0;  // chosen on the inner folds
-  ScanLevelScores scores;  // the held-out block, scored by the model trained on all other blocks
+  double threshold = 1.0;        // chosen on the inner folds
+  ScanLevelScores scores;        // the held-out block, scored by the model trained on all other blocks
   ScanLevelScores paper_scores;  // the same block, paper recipe (for comparison)
   double paper_threshold = 1.0;  // the paper recipe's own, chosen on the same inner folds
   [[nodiscard]] double found() const { return scores.found(threshold); }

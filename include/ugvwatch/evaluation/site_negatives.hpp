@@ -16,14 +16,15 @@
 namespace ugvwatch::evaluation {
 
 struct SiteNegatives {
-  LaserDataset negatives;       // the fixed clutter's clusters, label -1, origins' run = `run`
+  LaserDataset negatives;  // the fixed clutter's clusters, label -1, origins' run = `run`
   std::size_t scans = 0;
-  std::size_t clusters = 0;     // all clusters of the recording
-  std::size_t left_out = 0;     // clusters that moved (or were too rare to be fixed): not used
+  std::size_t clusters = 0;  // all clusters of the recording
+  std::size_t left_out = 0;  // clusters that moved (or were too rare to be fixed): not used
 };
 
 [[nodiscard]] SiteNegatives mine_site_negatives(std::span<const Scan> scans,
                                                 const laser::SegmentationParams& segmentation,
-                                                const StaticClutterParams& params = {}, std::uint32_t run = 0);
+                                                const StaticClutterParams& params = {},
+                                                std::uint32_t run = 0);
 
 }  // namespace ugvwatch::evaluation

@@ -17,9 +17,9 @@
 namespace ugvwatch::evaluation {
 
 struct StaticClutterParams {
-  double cell_m = 0.10;              // floor-plan cell size
-  double min_occupancy = 0.8;        // a cell is fixed when it holds a reading in this share of scans
-  double min_static_points = 0.8;    // a cluster is static when this share of its points is in fixed cells
+  double cell_m = 0.10;            // floor-plan cell size
+  double min_occupancy = 0.8;      // a cell is fixed when it holds a reading in this share of scans
+  double min_static_points = 0.8;  // a cluster is static when this share of its points is in fixed cells
 };
 
 class OccupancyMap {

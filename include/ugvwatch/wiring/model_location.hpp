@@ -20,7 +20,8 @@ struct ModelSearch {
 };
 
 // A configured path is used as it is (and reported missing if it is); unset, the places above.
-[[nodiscard]] ModelSearch locate_model(const std::optional<std::string>& configured, std::string_view file_name);
+[[nodiscard]] ModelSearch locate_model(const std::optional<std::string>& configured,
+                                       std::string_view file_name);
 
 // The laser model of a configuration: file_name "laser-model.txt".
 [[nodiscard]] ModelSearch locate_laser_model(const std::optional<std::string>& configured);

@@ -10,7 +10,8 @@ void place_scan(const Scan& scan, std::size_t first, std::span<std::uint32_t> ra
   std::fill(intensities.begin(), intensities.end(), 0u);
   for (std::size_t i = 0; i < scan.ranges_mm.size() && first + i < ranges_mm.size(); ++i) {
     ranges_mm[first + i] = scan.ranges_mm[i];
-    if (i < scan.intensities.size() && first + i < intensities.size()) intensities[first + i] = scan.intensities[i];
+    if (i < scan.intensities.size() && first + i < intensities.size())
+      intensities[first + i] = scan.intensities[i];
   }
 }
 

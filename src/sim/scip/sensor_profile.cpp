@@ -25,7 +25,8 @@ void validate(const hokuyo::SensorParameters& s) {
     fail("the model name must be non-empty, without ';' or a line break");
   if (s.angular_resolution < 4 || s.angular_resolution > 65536) fail("ARES must be 4..65536");
   if (s.first_step < 0 || s.first_step > s.last_step) fail("AMIN must be 0..AMAX");
-  if (s.last_step - s.first_step >= s.angular_resolution) fail("AMIN..AMAX must span less than a turn (ARES)");
+  if (s.last_step - s.first_step >= s.angular_resolution)
+    fail("AMIN..AMAX must span less than a turn (ARES)");
   if (s.last_step > 9999) fail("AMAX must be at most 9999 (4 digits in a scan command)");
   if (s.front_step < s.first_step || s.front_step > s.last_step) fail("AFRT must lie in AMIN..AMAX");
   if (s.rpm < 60 || s.rpm > 6000) fail("SCAN must be 60..6000 rpm");
