@@ -56,7 +56,11 @@ TEST_CASE("daemon: real scans replayed report per scan what the laser detector f
   daemon::DaemonOptions options;
   options.replay_directory = recording.string();
   options.replay_speed = 0;
-  const auto config = testing::daemon_config(1, alarms.port(), {"alarm.send_empty=true"});
+  // The shipped model at the shipped threshold: what a user's daemon runs on such scans.
+  const auto config = testing::daemon_config(
+      1, alarms.port(),
+      {"alarm.send_empty=true", "laser_model.path=\"" + testing::shipped_laser_model() + "\"",
+       "laser_model.threshold=" + std::to_string(config::LaserModelSettings{}.threshold)});
   testing::DaemonThread daemon(options, config);
   daemon.start();
   std::vector<output::DetectionMessage> detections;

@@ -12,7 +12,8 @@ using namespace ugvwatch::tracking;
 
 namespace {
 
-laser::Model shipped_model() {
+// The simulator's model: these are simulated scenes (docs/evaluation.md, "The shipped model").
+laser::Model simulator_model() {
   return laser::load_model(std::string(UGVWATCH_SOURCE_DIR) + "/models/laser-model-sim.txt");
 }
 
@@ -21,7 +22,7 @@ TrackingEvaluationSettings default_settings() {
   TrackingEvaluationSettings s;
   s.tracker = tracker_params(config.tracking);
   s.segmentation = wiring::segmentation_params(config.segmentation);
-  s.human_threshold = config.laser_model.threshold;
+  s.human_threshold = 0.5;  // the simulator model's operating point
   return s;
 }
 
@@ -30,7 +31,7 @@ TrackingEvaluationSettings default_settings() {
 TEST_CASE("tracking evaluation: on 20 s of the moving gym the tracker removes nearly every id switch",
           "[tracking][evaluation]") {
   const TrackingScenario scenario{sim::ScenarioKind::gym_moving, 101, 800};
-  const TrackingScenarioResult r = evaluate_tracking(scenario, shipped_model(), default_settings());
+  const TrackingScenarioResult r = evaluate_tracking(scenario, simulator_model(), default_settings());
   INFO("MOTA none " << r.no_tracker.mota() << ", without odometry " << r.tracker_without_odometry.mota()
                     << ", with " << r.tracker_with_odometry.mota());
   // Every variant is scored against the same ground truth.
@@ -58,7 +59,7 @@ TEST_CASE(
                                                 {sim::ScenarioKind::outdoor_moving, 7, 120}};
   evaluation::Report report;
   std::vector<std::string> progress;
-  add_tracking_evaluation(report, scenarios, shipped_model(), default_settings(),
+  add_tracking_evaluation(report, scenarios, simulator_model(), default_settings(),
                           [&](std::string_view line) { progress.emplace_back(line); });
   REQUIRE(report.tables().size() == 1);
   const evaluation::Table& table = report.tables()[0];
@@ -80,7 +81,7 @@ TEST_CASE(
 TEST_CASE("tracking evaluation: the default run as Markdown", "[.][tracking][report]") {
   evaluation::Report report;
   const std::vector<TrackingScenario> scenarios = default_tracking_scenarios();
-  add_tracking_evaluation(report, scenarios, shipped_model(), default_settings());
+  add_tracking_evaluation(report, scenarios, simulator_model(), default_settings());
   REQUIRE(report.tables().size() == 1);
   CHECK(report.tables()[0].rows.size() == 3 * scenarios.size());
   std::cout << report.markdown();
