@@ -3,6 +3,9 @@ ugvwatch_test(test_daemon SOURCES test_daemon_e2e.cpp test_daemon_systemd.cpp te
   LIBS ugvwatch_daemon ugvwatch_sim_sources ugvwatch_output ugvwatch_sim_camera ugvwatch_evaluation TIMEOUT 180)
 target_compile_definitions(test_daemon PRIVATE UGVWATCH_DAEMON_PATH="$<TARGET_FILE:ugvwatchd>")
 add_dependencies(test_daemon ugvwatchd)
+# The model's CRC-32 in the heartbeat is checked against zlib's own.
+find_package(ZLIB REQUIRED)
+target_link_libraries(test_daemon PRIVATE ZLIB::ZLIB)
 # The pedestrian sprites are cut out of OpenCV's sample video once and kept in the build tree.
 target_compile_definitions(test_daemon PRIVATE UGVWATCH_TEST_CACHE="${CMAKE_CURRENT_BINARY_DIR}/cache")
 # A GigE camera served on the loopback answers on its GVCP port, which only one camera can hold.

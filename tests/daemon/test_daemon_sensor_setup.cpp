@@ -3,7 +3,12 @@
 // Hokuyo whose PP reports other steps (docs/reliability.md, "Sensor and model setup").
 #include <catch2/catch.hpp>
 #include <csignal>
-#include <regex>
+#include <zlib.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
 
 #include "daemon_rig.hpp"
 #include "support/child_process.hpp"
@@ -16,6 +21,17 @@ using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
 namespace {
+
+// Computed here with zlib directly, not with the daemon's own digest function.
+std::string crc32_of(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto crc = ::crc32(::crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(bytes.data()),
+                           static_cast<uInt>(bytes.size()));
+  std::array<char, 9> text{};
+  std::snprintf(text.data(), text.size(), "%08lx", static_cast<unsigned long>(crc));
+  return text.data();
+}
 
 const std::string kShippedConfig = (fs::path(UGVWATCH_SOURCE_DIR) / "config" / "ugvwatch.toml").string();
 
@@ -112,7 +128,7 @@ TEST_CASE("ugvwatchd from the build tree with the shipped config finds its model
           .lexically_normal();
   CHECK(fs::equivalent(*hb.laser_model, expected));
   REQUIRE(hb.laser_model_crc32);
-  CHECK(std::regex_match(*hb.laser_model_crc32, std::regex("[0-9a-f]{8}")));
+  CHECK(*hb.laser_model_crc32 == crc32_of(expected));
   ::kill(daemon.pid(), SIGTERM);
   CHECK(daemon.finish(5s) == 0);
   CHECK(daemon.err().find("laser model: " + expected.string() + " (crc32 " + *hb.laser_model_crc32 + ")") !=
