@@ -7,7 +7,9 @@ namespace ugvwatch {
 bool configure_logging(std::string_view level) {
   const auto parsed = spdlog::level::from_str(std::string(level));
   if (parsed == spdlog::level::off && level != "off") return false;
-  auto logger = spdlog::stderr_color_mt("ugvwatch");
+  // Again on a reload (node.log_level): the one logger stays, only its level changes.
+  auto logger = spdlog::get("ugvwatch");
+  if (!logger) logger = spdlog::stderr_color_mt("ugvwatch");
   spdlog::set_default_logger(logger);
   spdlog::set_level(parsed);
   spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");

@@ -15,10 +15,23 @@ AlarmSink::AlarmSink(const config::Config& config, output::AlarmPublisher& publi
       publisher_mutex_(publisher_mutex) {
   message_.fusion = fusion_name_;
   message_.humans.reserve(64);
+  make_tracker(config);
+}
+
+void AlarmSink::make_tracker(const config::Config& config) {
+  tracker_.reset();
+  last_tracked_ns_.reset();
   if (config.tracking.enabled) {
     tracker_.emplace(tracking::tracker_params(config.tracking));
     tracked_humans_.reserve(64);
   }
+}
+
+void AlarmSink::apply(const config::Config& config, bool restart_tracking) {
+  send_empty_ = config.alarm.send_empty;
+  fusion_name_ = config::to_string(config.fusion.rule);
+  message_.fusion = fusion_name_;
+  if (restart_tracking) make_tracker(config);
 }
 
 void AlarmSink::track(std::int64_t stamp_ns) {

@@ -27,6 +27,10 @@ class AlarmSink final : public pipeline::CycleSink {
 
   void on_cycle(const pipeline::CycleResult& result) override;
 
+  // A reload's settings, on the pipeline thread between two cycles (Pipeline::update_between_cycles).
+  // `restart_tracking`: the tracking settings changed, so the tracks start afresh under the new ones.
+  void apply(const config::Config& config, bool restart_tracking);
+
   // On replay: called on the pipeline thread once per `interval_ns` of recorded time, to fill the
   // heartbeat it then sends.
   void set_replay_heartbeat(std::int64_t interval_ns, ReplayHeartbeat fill);
@@ -39,6 +43,7 @@ class AlarmSink final : public pipeline::CycleSink {
 
  private:
   void track(std::int64_t stamp_ns);
+  void make_tracker(const config::Config& config);
 
   bool send_empty_;
   std::string fusion_name_;

@@ -53,6 +53,8 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  options.log_level = log_level;
+
   // Signals are taken synchronously by the main thread (sigtimedwait); every thread started from
   // here on inherits the blocked mask, so no handler ever runs on a driver or pipeline thread.
   sigset_t signals;

@@ -178,6 +178,75 @@ void Pipeline::shed() {
   }
 }
 
+void Pipeline::update_between_cycles(StageUpdate update) {
+  {
+    std::lock_guard lock(update_mutex_);
+    if (!pending_update_) {
+      pending_update_ = std::move(update);
+    } else {
+      // Merged into the one still waiting: what the later one sets wins; both `also`s run, in order.
+      auto& p = *pending_update_;
+      if (update.decision) p.decision = update.decision;
+      if (update.laser) p.laser = std::move(update.laser);
+      if (update.replace_camera) {
+        p.replace_camera = true;
+        p.camera = std::move(update.camera);
+      }
+      if (update.also) {
+        p.also = p.also ? [first = std::move(p.also), second = std::move(update.also)] {
+          first();
+          second();
+        }
+                        : std::move(update.also);
+      }
+    }
+    update_pending_ = true;
+  }
+  wakeup_.notify();
+}
+
+void Pipeline::apply_pending_update() {
+  if (!update_pending_.load()) return;
+  std::optional<StageUpdate> update;
+  {
+    std::lock_guard lock(update_mutex_);
+    update.swap(pending_update_);
+  }
+  if (update) {
+    if (update->decision) {
+      options_.fusion_rule = update->decision->fusion_rule;
+      options_.threshold = update->decision->threshold;
+      options_.laser_threshold = update->decision->laser_threshold;
+      options_.zone = update->decision->zone;
+    }
+    if (update->laser) std::swap(laser_, update->laser);
+    if (update->replace_camera) std::swap(camera_, update->camera);
+    if (update->also) {
+      try {
+        update->also();
+      } catch (const std::exception& e) {
+        spdlog::error("pipeline update failed: {}", e.what());
+      }
+    }
+    // The replaced stages are freed by the owner's thread (release_replaced()).
+    std::lock_guard lock(update_mutex_);
+    if (update->laser) replaced_lasers_.push_back(std::move(update->laser));
+    if (update->camera) replaced_cameras_.push_back(std::move(update->camera));
+  }
+  std::lock_guard lock(update_mutex_);
+  update_pending_ = pending_update_.has_value();
+}
+
+void Pipeline::release_replaced() {
+  std::vector<std::unique_ptr<laser::LaserDetector>> lasers;
+  std::vector<std::unique_ptr<CameraStage>> cameras;
+  {
+    std::lock_guard lock(update_mutex_);
+    lasers.swap(replaced_lasers_);
+    cameras.swap(replaced_cameras_);
+  }
+}
+
 void Pipeline::run() {
   // The last boundary: a cycle's failure is caught in loop() already, so only the pipeline's own
   // machinery can get here. The thread then ends as if the input had; the loop counter stops, so
@@ -205,11 +274,13 @@ void Pipeline::loop() {
     }
     wakeup_.wait_for(wait);
     ++loop_ticks_;
+    apply_pending_update();
     // Read before draining: every offer made before end_of_input() is then in this drain.
     const bool ended = input_ended_.load();
     drain(now);
     shed();
     while (const auto pair = sync_.ready(now)) {
+      apply_pending_update();
       if (before_cycle_) before_cycle_();
       const bool skip_vision = backlog_left_ > 0;
       if (backlog_left_ > 0) --backlog_left_;

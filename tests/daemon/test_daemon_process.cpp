@@ -12,6 +12,7 @@
 
 #include "daemon_rig.hpp"
 #include "support/child_process.hpp"
+#include "support/config_file.hpp"
 #include "ugvwatch/output/udp_sender.hpp"
 #include "ugvwatch/sim/recording_synthesizer.hpp"
 
@@ -21,25 +22,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct ConfigFile {
-  fs::path path;
-  explicit ConfigFile(const std::string& text) {
-    path = fs::temp_directory_path() /
-           ("ugvwatch-" + std::to_string(::getpid()) + "-" + std::to_string(counter()++) + ".toml");
-    write(text);
-  }
-  ~ConfigFile() { fs::remove(path); }
-  void write(const std::string& text) const {
-    // Replaced whole (write + rename), as a deployment tool would.
-    const auto tmp = path.string() + ".new";
-    std::ofstream(tmp) << text;
-    fs::rename(tmp, path);
-  }
-  static int& counter() {
-    static int n = 0;
-    return n;
-  }
-};
+using testing::ConfigFile;
 
 std::string config_text(std::uint16_t laser_port, std::uint16_t alarm_port, const std::string& rule) {
   return "[laser]\naddress = \"tcp://127.0.0.1:" + std::to_string(laser_port) +
@@ -100,7 +83,7 @@ TEST_CASE("ugvwatchd: SIGHUP reloads a good config, keeps running on a bad one; 
   // A good change: applied.
   file.write(config_text(sensor.port(), alarms.port(), "max"));
   ::kill(daemon.pid(), SIGHUP);
-  alarms.collect(800ms);  // the parts restart
+  alarms.collect(800ms);  // datagrams sent before the reload was read
   const auto after_good = alarms.collect(1000ms);
   CHECK(count_with_rule(after_good, "max") > 20);
   CHECK(count_with_rule(after_good, "mean") == 0);

@@ -21,9 +21,12 @@
 
 namespace ugvwatch::daemon {
 
+struct Components;
+
 struct DaemonOptions {
   std::string config_file;              // "" = built-in defaults
   std::vector<std::string> overrides;   // --set, reapplied on reload
+  std::string log_level;                // --log-level: "" = node.log_level (which a reload then changes)
   std::string replay_directory;         // "" = live sensors
   double replay_speed = 1.0;            // 0 = as fast as possible
   int replay_passes = 1;                // the recording played this many times in a row (soak runs)
@@ -56,10 +59,10 @@ class Daemon {
   [[nodiscard]] pipeline::PipelineStats pipeline_stats() const;
 
  private:
-  struct Components;
-
   std::unique_ptr<Components> build(const config::Config& config, std::string& error);
-  void reload();
+  // Applies the configuration file again, each change by its scope (docs/configuration.md);
+  // returns the status line for systemd.
+  std::string reload();
   void tick(Components& c);
 
   DaemonOptions options_;

@@ -26,6 +26,12 @@ class AlarmPublisher {
   Result<std::size_t> publish(DetectionMessage& message);
   Result<std::size_t> publish(HeartbeatMessage& message);
 
+  // A reload's new node name or destinations: the numbering goes on, so that receivers still see
+  // one stream from a process that did not restart. Returns the sender it replaced.
+  std::unique_ptr<UdpSender> replace_sender(std::string node, std::unique_ptr<UdpSender> sender);
+  // Send errors over every sender this publisher had (the heartbeat's send_errors).
+  [[nodiscard]] std::uint64_t send_errors() const;
+
   [[nodiscard]] std::uint64_t next_seq() const { return next_seq_; }
   [[nodiscard]] const UdpSender& sender() const { return *sender_; }
   UdpSender& sender() { return *sender_; }
@@ -41,6 +47,7 @@ class AlarmPublisher {
   Clock clock_;
   DatagramEncoder encoder_;
   std::uint64_t next_seq_ = 0;
+  std::uint64_t replaced_senders_errors_ = 0;
 };
 
 }  // namespace ugvwatch::output

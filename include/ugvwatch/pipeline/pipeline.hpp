@@ -22,6 +22,7 @@
 #include <memory>
 #include <condition_variable>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -54,6 +55,25 @@ struct PipelineOptions {
   config::AlarmZone zone;
   int frame_width = 752;   // frames are preallocated at this size
   int frame_height = 480;
+};
+
+// How a cycle's clusters are judged; a reload changes it between two cycles.
+struct DecisionSettings {
+  config::FusionRule fusion_rule = config::FusionRule::mean;
+  double threshold = 0.5;
+  double laser_threshold = 0.5;
+  config::AlarmZone zone;
+};
+
+// What a reload changes in a running pipeline. Its thread applies all of it at once, between two
+// cycles, so that no cycle sees half of it; whatever is left unset stays as it is.
+struct StageUpdate {
+  std::optional<DecisionSettings> decision;
+  std::unique_ptr<laser::LaserDetector> laser;  // null: keep the running one
+  bool replace_camera = false;                  // true: `camera` replaces the running stage
+  std::unique_ptr<CameraStage> camera;          // null with replace_camera: no camera stage
+  // Runs on the pipeline thread in the same pause, after the rest (the sink's own settings).
+  std::function<void()> also;
 };
 
 struct PipelineStats {
@@ -97,6 +117,15 @@ class Pipeline {
   [[nodiscard]] PipelineStats stats() const;
   // What the camera stage's last failure said ("" if it never failed).
   [[nodiscard]] std::string last_vision_error() const;
+  // Hands `update` to the pipeline thread, which applies it before its next cycle; returns at once.
+  // A later update given before that replaces the parts of this one it sets.
+  void update_between_cycles(StageUpdate update);
+  // Whether an update is still waiting for the pipeline thread.
+  [[nodiscard]] bool update_pending() const { return update_pending_.load(); }
+  // Frees the stages that updates replaced. Not on the pipeline thread: a camera stage joins its
+  // workers when it goes. Called by the owner between two of its own ticks.
+  void release_replaced();
+
   // Blocks until every offered scan was processed or shed (replay and tests).
   void wait_until_idle() const;
 
@@ -111,6 +140,7 @@ class Pipeline {
   void shed();
   void process(const Scan& scan, const Frame* frame, bool skip_vision);
   void run_camera_stage(const Frame& frame);
+  void apply_pending_update();
   std::int64_t now_ns() const;
   void record_latency(std::int64_t ns);
 
@@ -140,6 +170,12 @@ class Pipeline {
   CycleResult result_;
   std::size_t backlog_left_ = 0;  // laser_only / drop_newest: scans of the current backlog
   std::function<void()> before_cycle_;
+
+  mutable std::mutex update_mutex_;
+  std::optional<StageUpdate> pending_update_;  // guarded by update_mutex_
+  std::atomic<bool> update_pending_{false};
+  std::vector<std::unique_ptr<laser::LaserDetector>> replaced_lasers_;  // guarded by update_mutex_
+  std::vector<std::unique_ptr<CameraStage>> replaced_cameras_;          // guarded by update_mutex_
 
   std::atomic<std::uint64_t> scans_in_{0}, frames_in_{0}, scans_dropped_{0}, frames_dropped_{0}, scans_shed_{0},
       vision_shed_{0}, cycles_{0}, loop_ticks_{0}, paired_{0}, vision_errors_{0}, cycle_errors_{0};

@@ -1,0 +1,130 @@
+// A reload's update reaches the pipeline between two cycles, all of it at once, and no cycle is
+// lost for it (docs/configuration.md, "Reload").
+#include <catch2/catch.hpp>
+
+#include <mutex>
+#include <thread>
+
+#include "ugvwatch/laser/model_io.hpp"
+#include "ugvwatch/pipeline/pipeline.hpp"
+#include "ugvwatch/sim/scene_simulator.hpp"
+
+using namespace ugvwatch;
+
+namespace {
+
+class Collector final : public pipeline::CycleSink {
+ public:
+  void on_cycle(const pipeline::CycleResult& r) override {
+    std::lock_guard lock(mutex_);
+    cycles_.push_back(r);
+  }
+  std::vector<pipeline::CycleResult> cycles() const {
+    std::lock_guard lock(mutex_);
+    return cycles_;
+  }
+  std::size_t count() const {
+    std::lock_guard lock(mutex_);
+    return cycles_.size();
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<pipeline::CycleResult> cycles_;
+};
+
+std::unique_ptr<laser::LaserDetector> simulator_detector() {
+  return std::make_unique<laser::LaserDetector>(
+      laser::load_model(std::string(UGVWATCH_SOURCE_DIR) + "/models/laser-model-sim.txt"));
+}
+
+}  // namespace
+
+TEST_CASE("pipeline: an update given while scans flow applies between two cycles, whole", "[pipeline][reload]") {
+  pipeline::PipelineOptions options;
+  options.timing = pipeline::Timing::replay;
+  options.threshold = 0.5;
+  options.laser_threshold = 0.5;
+  Collector sink;
+  pipeline::Pipeline p(options, simulator_detector(), nullptr, sink);
+  p.start();
+  sim::SceneSimulator scene(sim::ScenarioKind::gym_static, 5);
+  constexpr std::uint64_t kScans = 120;
+  constexpr std::int64_t kPeriod = 25'000'000;
+  std::size_t applied_at = 0;
+  for (std::uint64_t k = 0; k < kScans; ++k) {
+    const auto t = 1'000'000'000 + static_cast<std::int64_t>(k) * kPeriod;
+    auto s = scene.scan_at(static_cast<std::int64_t>(k) * kPeriod).scan;
+    s.seq = k;
+    s.host_ns = t;
+    s.received_ns = t + kPeriod;
+    p.offer_scan(s);
+    if (k == kScans / 2) {
+      // Given once cycles are under way, so that there is a before and an after.
+      for (int i = 0; i < 5000 && sink.count() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      // Nothing can be a human at a threshold above 1; a new detector of the same model beside it.
+      pipeline::StageUpdate update;
+      update.decision = pipeline::DecisionSettings{config::FusionRule::max, 1.01, 1.01, {}};
+      update.laser = simulator_detector();
+      update.also = [&] { applied_at = sink.count(); };
+      p.update_between_cycles(std::move(update));
+    }
+  }
+  p.end_of_input();
+  p.wait_until_idle();
+  p.stop();
+  CHECK_FALSE(p.update_pending());
+  p.release_replaced();
+
+  const auto cycles = sink.cycles();
+  REQUIRE(cycles.size() == kScans);
+  REQUIRE(applied_at > 0);
+  REQUIRE(applied_at < kScans);
+  std::size_t humans_before = 0;
+  for (std::size_t i = 0; i < cycles.size(); ++i) {
+    CHECK(cycles[i].scan_seq == i);
+    for (const auto& c : cycles[i].clusters) {
+      if (i < applied_at) {
+        humans_before += c.human ? 1 : 0;
+        CHECK(c.human == (c.p_laser >= 0.5));
+      } else {
+        CHECK_FALSE(c.human);
+      }
+    }
+  }
+  CHECK(humans_before > 0);
+}
+
+TEST_CASE("pipeline: two updates given before the thread takes them merge, the later one winning",
+          "[pipeline][reload]") {
+  pipeline::PipelineOptions options;
+  options.timing = pipeline::Timing::replay;
+  Collector sink;
+  pipeline::Pipeline p(options, simulator_detector(), nullptr, sink);
+  // Not started: both wait, then the thread's first pass applies them together.
+  std::vector<int> order;
+  pipeline::StageUpdate first;
+  first.decision = pipeline::DecisionSettings{config::FusionRule::max, 1.01, 1.01, {}};
+  first.also = [&] { order.push_back(1); };
+  p.update_between_cycles(std::move(first));
+  pipeline::StageUpdate second;
+  second.decision = pipeline::DecisionSettings{config::FusionRule::max, 0.0, 0.0, {}};
+  second.also = [&] { order.push_back(2); };
+  p.update_between_cycles(std::move(second));
+  CHECK(p.update_pending());
+  p.start();
+  sim::SceneSimulator scene(sim::ScenarioKind::gym_static, 5);
+  auto s = scene.scan_at(0).scan;
+  s.seq = 0;
+  s.host_ns = 1'000'000'000;
+  s.received_ns = s.host_ns + 25'000'000;
+  p.offer_scan(s);
+  p.end_of_input();
+  p.wait_until_idle();
+  p.stop();
+  CHECK(order == std::vector<int>{1, 2});
+  const auto cycles = sink.cycles();
+  REQUIRE(cycles.size() == 1);
+  REQUIRE_FALSE(cycles[0].clusters.empty());
+  for (const auto& c : cycles[0].clusters) CHECK(c.human);  // threshold 0: the second update's
+}
