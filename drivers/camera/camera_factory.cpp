@@ -36,13 +36,18 @@ std::string settings_problem(const config::CameraSettings& s) {
 
 }  // namespace
 
+std::unique_ptr<Camera> make_threaded_camera(std::unique_ptr<CameraBackend> backend, CameraCallbacks callbacks,
+                                             std::chrono::milliseconds stale_after, const CameraTiming& timing) {
+  return std::make_unique<ThreadedCamera>(std::move(backend), std::move(callbacks), stale_after, timing);
+}
+
 CameraOrError make_camera(const config::CameraSettings& settings, CameraCallbacks callbacks,
                           const CameraTiming& timing) {
   if (settings.backend == config::CameraBackend::none) return {};
   if (settings.backend == config::CameraBackend::replay) {
     return {
         nullptr,
-        "camera backend 'replay' is not a live camera: its frames come from the recording (CameraReplay)"};
+        "camera backend 'replay' is not a live camera: its frames come from the recording (make_recorded_camera)"};
   }
   if (auto problem = settings_problem(settings); !problem.empty()) return {nullptr, problem};
 
@@ -61,8 +66,8 @@ CameraOrError make_camera(const config::CameraSettings& settings, CameraCallback
     case config::CameraBackend::none:
       return {};
   }
-  return {std::make_unique<ThreadedCamera>(std::move(backend), std::move(callbacks),
-                                           std::chrono::milliseconds(settings.stale_timeout_ms), timing),
+  return {make_threaded_camera(std::move(backend), std::move(callbacks),
+                               std::chrono::milliseconds(settings.stale_timeout_ms), timing),
           {}};
 }
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <thread>
 
-#include "camera_device.hpp"
+#include "ugvwatch/camera/camera_backend.hpp"
 #include "ugvwatch/camera/camera.hpp"
 
 namespace ugvwatch::camera {

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "vision_stage.hpp"
+#include "ugvwatch/camera/recorded_camera.hpp"
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/common/logging.hpp"
 #include "ugvwatch/laser/model_io.hpp"
@@ -247,6 +248,12 @@ camera::CameraOrError Components::make_camera(const config::Config& settings, co
     spdlog::info("camera {}: {}", to_string(state), reason);
   };
   if (options.camera_factory) return {options.camera_factory(std::move(callbacks)), {}};
+  if (settings.camera.backend == config::CameraBackend::replay) {
+    return {camera::make_recorded_camera(settings.replay.directory, settings.replay.speed,
+                                         std::chrono::milliseconds(settings.camera.stale_timeout_ms),
+                                         std::move(callbacks)),
+            {}};
+  }
   return camera::make_camera(settings.camera, std::move(callbacks));
 }
 

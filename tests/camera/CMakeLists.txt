@@ -7,6 +7,7 @@ ugvwatch_test(test_camera
     test_missing_cameras.cpp
     test_v4l2_device.cpp
     test_camera_recording.cpp
+    test_recorded_camera.cpp
   LIBS ugvwatch_camera ugvwatch_replay_camera opencv_imgcodecs opencv_imgproc
   TIMEOUT 120)
 # The backend-neutral driver loop and the timestamp arithmetic are tested through their own headers.

@@ -8,6 +8,7 @@
 #include "daemon_rig.hpp"
 #include "ugvwatch/camera/simulated_camera.hpp"
 #include "ugvwatch/common/clock.hpp"
+#include "ugvwatch/sim/recording_synthesizer.hpp"
 #include "ugvwatch/sim/scene_camera.hpp"
 #include "ugvwatch/sim/scene_simulator.hpp"
 
@@ -128,4 +129,62 @@ TEST_CASE("daemon: a camera that is not there leaves the daemon laser-only with 
   }
   CHECK(heartbeats >= 2);
   CHECK(detections > 40);  // the laser goes on alone
+}
+
+TEST_CASE("daemon: camera.backend = \"replay\" plays a recording's frames beside a live laser, paired and fused",
+          "[daemon][e2e][camera][recording]") {
+  // The frames of a recorded run of the scene, from where the walker crosses in front of the robot;
+  // the live (simulated) laser serves the same scene from the same moment.
+  const auto dir = std::filesystem::temp_directory_path() / ("ugvwatch-replay-camera-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  const auto defaults = testing::daemon_config(1, 1);
+  const auto renderer = std::make_shared<sim::SceneFrameRenderer>(defaults.calibration, defaults.camera.width,
+                                                                  defaults.camera.height, sprites());
+  auto scene = std::make_shared<sim::SceneSimulator>(kScene, kSeed);
+  sim::SynthesisOptions recorded;
+  recorded.scene = kScene;
+  recorded.seed = kSeed;
+  recorded.seconds = 5.0;
+  recorded.camera_fps = kFps;
+  recorded.render_frame = [&](std::int64_t scene_ns, Frame& frame) {
+    renderer->render(scene->scan_at(kSceneStartNs + scene_ns), static_cast<std::uint64_t>(scene_ns), frame);
+  };
+  const auto counts = sim::synthesize_recording(dir, recorded);
+  REQUIRE(counts);
+  REQUIRE(counts.value().frames > 100);
+
+  testing::UdpCollector alarms;
+  sim::SimulatedSensor sensor({}, std::make_unique<sim::SceneScanSource>(kScene, kSeed, kSceneStartNs));
+  sensor.start();
+  testing::DaemonThread daemon({}, testing::daemon_config(sensor.port(), alarms.port(),
+                                                          {"camera.backend=\"replay\"", "camera.fps=30.0",
+                                                           "replay.directory=\"" + dir.string() + "\""}));
+  daemon.start();
+  const auto messages = alarms.collect(4s);
+  CHECK(daemon.stop() == 0);
+  std::filesystem::remove_all(dir);
+
+  std::size_t heartbeats_ok = 0, humans_with_camera = 0, camera_positive = 0;
+  for (const auto& m : messages) {
+    if (const auto* hb = std::get_if<output::HeartbeatMessage>(&m)) {
+      if (hb->camera == SensorState::ok && hb->frames_hz > 0) {
+        ++heartbeats_ok;
+        // Paced at the recorded rate, not read as fast as the disk goes.
+        CHECK(hb->frames_hz <= kFps + 5.0);
+        CHECK(hb->frames_hz > 5.0);
+      }
+      continue;
+    }
+    for (const auto& h : std::get<output::DetectionMessage>(m).humans) {
+      if (!h.p_camera) continue;
+      ++humans_with_camera;
+      CHECK(h.p == Approx((h.p_laser + *h.p_camera) / 2).margin(0.002));
+      if (*h.p_camera >= 0.5) ++camera_positive;
+    }
+  }
+  INFO(heartbeats_ok << " heartbeats with the camera ok; " << humans_with_camera << " humans with P_camera, "
+                     << camera_positive << " of them positive");
+  CHECK(heartbeats_ok >= 2);
+  CHECK(humans_with_camera >= 10);
+  CHECK(camera_positive > 0);
 }

@@ -3,7 +3,7 @@
 
 #include <memory>
 
-#include "camera_device.hpp"
+#include "ugvwatch/camera/camera_backend.hpp"
 #include "ugvwatch/config/config.hpp"
 
 namespace ugvwatch::camera {

@@ -6,7 +6,7 @@
 #include <optional>
 #include <string_view>
 
-#include "camera_device.hpp"
+#include "ugvwatch/camera/camera_backend.hpp"
 #include "ugvwatch/config/config.hpp"
 
 namespace ugvwatch::camera {

@@ -60,7 +60,7 @@ class Camera {
 
   [[nodiscard]] virtual CameraCounters counters() const = 0;
   [[nodiscard]] virtual SensorState state() const = 0;
-  // The backend's name as in the configuration ("aravis", "v4l2", "dc1394", "sim").
+  // The backend's name as in the configuration ("aravis", "v4l2", "dc1394", "replay", "sim").
   [[nodiscard]] virtual std::string_view backend() const = 0;
 };
 
@@ -74,8 +74,8 @@ struct CameraOrError {
 };
 
 // Builds the camera of the configured backend, not yet started. Fails only on settings that can
-// never work (an id of the wrong form, the "replay" backend, which CameraReplay serves from a
-// recording); a camera that is merely absent is not an error here: the driver reports it as
+// never work (an id of the wrong form, the "replay" backend, which is no device: see
+// make_recorded_camera); a camera that is merely absent is not an error here: the driver reports it as
 // "down" and keeps looking.
 CameraOrError make_camera(const config::CameraSettings& settings, CameraCallbacks callbacks,
                           const CameraTiming& timing = {});

@@ -1,5 +1,7 @@
-// What a live backend provides to the shared driver loop (ThreadedCamera): a way to open the
-// camera, and an open camera to take frames from. Both are used on the driver thread only.
+// What a backend provides to the driver loop every camera shares: a way to open the camera, and an
+// open camera to take frames from. Both are used on the driver thread only. The loop (back-off,
+// seq, stale and lost detection, state reports) is make_threaded_camera's; the live backends are
+// in this library, the recording's (camera.backend = "replay") in the replay library.
 #pragma once
 
 #include <atomic>
@@ -9,6 +11,7 @@
 #include <string>
 #include <string_view>
 
+#include "ugvwatch/camera/camera.hpp"
 #include "ugvwatch/frame.hpp"
 
 namespace ugvwatch::camera {
@@ -50,5 +53,10 @@ class CameraBackend {
   // give up early when it is set.
   virtual OpenResult open(const std::atomic<bool>& stop_requested) = 0;
 };
+
+// A camera driven by the shared loop: opened with back-off on its own thread, `stale_after`
+// without a frame makes it "stale", CameraTiming::lost_after reopens it.
+std::unique_ptr<Camera> make_threaded_camera(std::unique_ptr<CameraBackend> backend, CameraCallbacks callbacks,
+                                             std::chrono::milliseconds stale_after, const CameraTiming& timing = {});
 
 }  // namespace ugvwatch::camera
