@@ -1,6 +1,7 @@
 #include "ugvwatch/hokuyo/device_clock.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -102,8 +103,7 @@ void DeviceClock::track_drift(std::int64_t device_ns, std::int64_t received_ns) 
   const std::int64_t apparent = received_ns - device_ns;
   if (!current_window_ || device_ns - current_window_->device_ns >= kWindowNs) {
     if (current_window_) {
-      windows_.push_back(*current_window_);
-      if (windows_.size() > kMaxWindows) windows_.pop_front();
+      windows_.push_back(*current_window_);  // full: the oldest goes
       if (!latency_ns_) latency_ns_ = windows_.front().apparent_offset_ns - sync_offset_ns_;
       refit();
     }
@@ -117,7 +117,8 @@ void DeviceClock::refit() {
   if (windows_.size() < kMinWindowsForDrift || !latency_ns_) return;
   const double x0 = static_cast<double>(windows_.front().device_ns);
   const double y0 = static_cast<double>(windows_.front().apparent_offset_ns);
-  std::vector<bool> used(windows_.size(), true);
+  std::array<bool, kMaxWindows> used;
+  used.fill(true);
   double slope = 0.0;
   double intercept = 0.0;
   for (int pass = 0; pass < 2; ++pass) {

@@ -35,6 +35,7 @@ void AlarmSink::apply(const config::Config& config, bool restart_tracking) {
 }
 
 void AlarmSink::track(std::int64_t stamp_ns) {
+  if (tracked_humans_.capacity() < message_.humans.capacity()) tracked_humans_.reserve(message_.humans.capacity());
   tracked_humans_.clear();
   for (const auto& h : message_.humans) tracked_humans_.push_back({h.x, h.y, h.p});
   // The motion since the previous scan, from odometry at most half a second old.
@@ -86,6 +87,8 @@ void AlarmSink::on_cycle(const pipeline::CycleResult& result) {
     }
   }
 
+  // Room for every cluster the pipeline can report, made once: no cycle allocates.
+  if (message_.humans.capacity() < result.clusters.capacity()) message_.humans.reserve(result.clusters.capacity());
   message_.humans.clear();
   for (const auto& c : result.clusters) {
     if (!c.human) continue;

@@ -1,6 +1,9 @@
 #include "ugvwatch/laser/laser_detector.hpp"
 
+#include <algorithm>
 #include <utility>
+
+#include "kept_storage.hpp"
 
 namespace ugvwatch::laser {
 
@@ -18,10 +21,20 @@ std::vector<LaserDetection> LaserDetector::detect(const Scan& scan) {
 
 void LaserDetector::detect(const Scan& scan, std::vector<LaserDetection>& out) {
   segmenter_.segment(scan, clusters_);
-  out.resize(clusters_.size());
+  const auto beams = scan.ranges_mm.size();
+  const auto most = max_clusters(beams, segmenter_.params().min_points);
+  if (beams > prepared_beams_ || out.capacity() < most) {
+    prepared_beams_ = std::max(prepared_beams_, beams);
+    prepare_storage(out, spare_detections_, most, [&](LaserDetection& d) {
+      d.cluster.indices.reserve(prepared_beams_);
+      d.cluster.points.reserve(prepared_beams_);
+    });
+  }
+  resize_keeping_storage(out, clusters_.size(), spare_detections_);
   for (std::size_t i = 0; i < clusters_.size(); ++i) {
-    // Swapping hands the previous scan's cluster storage back to the segmenter for the next scan.
-    std::swap(out[i].cluster, clusters_[i]);
+    // A copy into storage made for the largest cluster: no allocation (a swap would move the
+    // segmenter's storage here and leave it to grow again).
+    out[i].cluster = clusters_[i];
     extractor_.compute(out[i].cluster, features_);
     out[i].score = model_.score(features_);
     out[i].probability = model_.platt().probability(out[i].score);

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "kept_storage.hpp"
+
 namespace ugvwatch::laser {
 namespace {
 
@@ -51,6 +53,15 @@ std::vector<Cluster> Segmenter::segment(const Scan& scan) {
 }
 
 void Segmenter::segment(const Scan& scan, std::vector<Cluster>& out) {
+  const auto beams = scan.ranges_mm.size();
+  if (beams > prepared_beams_ || out.capacity() < max_clusters(beams, params_.min_points)) {
+    prepared_beams_ = std::max(prepared_beams_, beams);
+    prepare_storage(out, spare_clusters_, max_clusters(prepared_beams_, params_.min_points), [&](Cluster& c) {
+      c.indices.reserve(prepared_beams_);
+      c.points.reserve(prepared_beams_);
+    });
+    points_.reserve(prepared_beams_);
+  }
   projector_.project(scan, all_points_);
   std::erase_if(all_points_, [&](const ScanPoint& p) {
     if (p.range_m > params_.max_range_m) return true;
@@ -167,7 +178,7 @@ void Segmenter::build_clusters(std::vector<Cluster>& out) {
       group_slot_[root] = static_cast<std::ptrdiff_t>(clusters++);
     }
   }
-  out.resize(clusters);
+  resize_keeping_storage(out, clusters, spare_clusters_);
   for (Cluster& c : out) {
     c.indices.clear();
     c.points.clear();

@@ -16,21 +16,34 @@ namespace {
 constexpr std::string_view closing = "]}";
 constexpr std::string_view closing_truncated = R"(],"truncated":true})";
 
-// The same limits the parser applies, so that nothing this encoder sends is refused by a client.
-std::optional<Error> check_finite(std::string_view field, double value) {
-  if (std::isfinite(value)) return std::nullopt;
-  return Error{fmt::format("{}: {} is not a finite number", field, value)};
+// A field's name, made into text only when there is an error to report: the checks run on every
+// datagram, and a message that passes them must not allocate (docs/design.md, "Memory").
+struct FieldName {
+  FieldName(std::string_view field, std::optional<std::size_t> of_human = std::nullopt)  // NOLINT: implicit
+      : name(field), human(of_human) {}
+  FieldName(const char* field) : name(field) {}  // NOLINT: implicit, for the top-level fields
+  std::string_view name;
+  std::optional<std::size_t> human;  // humans[i].name
+};
+std::string to_text(const FieldName& f) {
+  return f.human ? fmt::format("humans[{}].{}", *f.human, f.name) : std::string(f.name);
 }
 
-std::optional<Error> check_non_negative(std::string_view field, double value) {
+// The same limits the parser applies, so that nothing this encoder sends is refused by a client.
+std::optional<Error> check_finite(const FieldName& field, double value) {
+  if (std::isfinite(value)) return std::nullopt;
+  return Error{fmt::format("{}: {} is not a finite number", to_text(field), value)};
+}
+
+std::optional<Error> check_non_negative(const FieldName& field, double value) {
   if (auto error = check_finite(field, value)) return error;
   if (value >= 0) return std::nullopt;
-  return Error{fmt::format("{}: {} is negative", field, value)};
+  return Error{fmt::format("{}: {} is negative", to_text(field), value)};
 }
 
-std::optional<Error> check_probability(std::string_view field, double value) {
+std::optional<Error> check_probability(const FieldName& field, double value) {
   if (std::isfinite(value) && value >= 0 && value <= 1) return std::nullopt;
-  return Error{fmt::format("{}: {} is not a probability in [0, 1]", field, value)};
+  return Error{fmt::format("{}: {} is not a probability in [0, 1]", to_text(field), value)};
 }
 
 std::optional<Error> check_text(std::string_view field, std::string_view text) {
@@ -40,13 +53,13 @@ std::optional<Error> check_text(std::string_view field, std::string_view text) {
 }
 
 std::optional<Error> check_human(const HumanReport& h, std::size_t index) {
-  const auto field = [index](std::string_view name) { return fmt::format("humans[{}].{}", index, name); };
+  const auto field = [index](std::string_view name) { return FieldName{name, index}; };
   if (auto e = check_finite(field("x"), h.x)) return e;
   if (auto e = check_finite(field("y"), h.y)) return e;
   if (auto e = check_non_negative(field("range"), h.range)) return e;
   if (auto e = check_finite(field("bearing_deg"), h.bearing_deg)) return e;
   if (std::abs(h.bearing_deg) > 180.0)
-    return Error{fmt::format("{}: {} is outside [-180, 180]", field("bearing_deg"), h.bearing_deg)};
+    return Error{fmt::format("{}: {} is outside [-180, 180]", to_text(field("bearing_deg")), h.bearing_deg)};
   if (auto e = check_probability(field("p_laser"), h.p_laser)) return e;
   if (h.p_camera)
     if (auto e = check_probability(field("p_camera"), *h.p_camera)) return e;
@@ -115,11 +128,15 @@ Result<std::string_view> DatagramEncoder::encode(const DetectionMessage& message
     return Error{fmt::format("node: a detection datagram without humans already takes {} bytes, more than {}",
                              text_.size() + closing.size(), max_datagram_bytes)};
 
-  // Nearest first, so that a datagram cut at the limit keeps the humans closest to the vehicle.
+  // Nearest first, so that a datagram cut at the limit keeps the humans closest to the vehicle;
+  // equal ranges in report order. (std::sort with the index as tie-break: std::stable_sort would
+  // allocate its buffer on every datagram.)
   order_.resize(message.humans.size());
   std::iota(order_.begin(), order_.end(), std::size_t{0});
-  std::stable_sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) {
-    return message.humans[a].range < message.humans[b].range;
+  std::sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) {
+    const auto ra = message.humans[a].range;
+    const auto rb = message.humans[b].range;
+    return ra < rb || (!(rb < ra) && a < b);
   });
 
   bool truncated = message.truncated;

@@ -1,6 +1,7 @@
 #include "ugvwatch/pipeline/pipeline.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -330,6 +331,9 @@ std::string Pipeline::last_vision_error() const {
 
 void Pipeline::process(const Scan& scan, const Frame* frame, bool skip_vision) {
   laser_->detect(scan, detections_);
+  // As much room as the detector made for the most clusters a scan can have: no cycle allocates.
+  if (p_camera_.capacity() < detections_.capacity()) p_camera_.reserve(detections_.capacity());
+  if (result_.clusters.capacity() < detections_.capacity()) result_.clusters.reserve(detections_.capacity());
   p_camera_.assign(detections_.size(), std::nullopt);
   result_.had_frame = frame != nullptr;
   result_.vision_skipped = skip_vision && frame != nullptr && camera_ != nullptr;
@@ -385,17 +389,22 @@ PipelineStats Pipeline::stats() const {
   s.cycle_errors = cycle_errors_;
   const auto last_shed = last_shed_mono_ns_.load();
   s.shedding = last_shed != 0 && monotonic_ns() - last_shed < kSheddingReportNs;
-  std::vector<double> window;
+  // On the stack, and partially ordered rather than sorted: stats() runs on every tick of the
+  // main thread and must not allocate (docs/design.md, "Memory").
+  std::array<double, kLatencyWindow> window;
+  std::size_t n = 0;
   {
     std::lock_guard lock(latency_mutex_);
     for (const double v : latencies_ms_) {
-      if (!std::isnan(v)) window.push_back(v);
+      if (!std::isnan(v)) window[n++] = v;
     }
   }
-  if (!window.empty()) {
-    std::sort(window.begin(), window.end());
+  if (n > 0) {
     const auto at = [&](double q) {
-      return window[std::min(window.size() - 1, static_cast<std::size_t>(q * static_cast<double>(window.size())))];
+      const auto k = std::min(n - 1, static_cast<std::size_t>(q * static_cast<double>(n)));
+      std::nth_element(window.begin(), window.begin() + static_cast<std::ptrdiff_t>(k),
+                       window.begin() + static_cast<std::ptrdiff_t>(n));
+      return window[k];
     };
     s.latency_ms_p50 = at(0.50);
     s.latency_ms_p99 = at(0.99);

@@ -6,7 +6,15 @@
 
 namespace ugvwatch::pipeline {
 
-ScanFrameSynchronizer::ScanFrameSynchronizer(SyncOptions options) : options_(options) {}
+namespace {
+template <typename Ring>
+void make_room(Ring& ring) {
+  if (ring.full()) ring.set_capacity(std::max<std::size_t>(8, 2 * ring.capacity()));
+}
+}  // namespace
+
+ScanFrameSynchronizer::ScanFrameSynchronizer(SyncOptions options)
+    : options_(options), scans_(16), frames_(std::max<std::size_t>(options.max_frames, 1)) {}
 
 void ScanFrameSynchronizer::push_scan(Scan& scan, std::int64_t now_ns) {
   Scan storage;
@@ -15,6 +23,7 @@ void ScanFrameSynchronizer::push_scan(Scan& scan, std::int64_t now_ns) {
     spare_scans_.pop_back();
   }
   std::swap(storage, scan);
+  make_room(scans_);
   scans_.push_back({std::move(storage), now_ns});
 }
 
@@ -36,6 +45,7 @@ void ScanFrameSynchronizer::push_frame(Frame& frame) {
     spare_frames_.pop_back();
   }
   std::swap(storage, frame);
+  make_room(frames_);
   frames_.push_back({std::move(storage), false});
   discard_old_frames();
 }

@@ -24,3 +24,11 @@ ugvwatch_test(test_daemon_logs SOURCES test_daemon_logs.cpp
 target_compile_definitions(test_daemon_logs PRIVATE UGVWATCH_DAEMON_PATH="$<TARGET_FILE:ugvwatchd>"
   UGVWATCH_CLI_PATH="$<TARGET_FILE:ugvwatch>")
 add_dependencies(test_daemon_logs ugvwatchd ugvwatch)
+# Replaces operator new to count allocations: a binary of its own, and only where no sanitizer
+# runtime owns the allocator.
+if(NOT UGVWATCH_SANITIZE)
+  ugvwatch_test(test_daemon_allocations SOURCES test_daemon_allocations.cpp
+    LIBS ugvwatch_daemon ugvwatch_output TIMEOUT 180)
+  target_compile_definitions(test_daemon_allocations PRIVATE UGVWATCH_CLI_PATH="$<TARGET_FILE:ugvwatch>")
+  add_dependencies(test_daemon_allocations ugvwatch)
+endif()

@@ -12,36 +12,14 @@
 #include "daemon_rig.hpp"
 #include "support/child_process.hpp"
 #include "support/log_text_checks.hpp"
+#include "support/sim_process.hpp"
 
 using namespace ugvwatch;
 using namespace std::chrono_literals;
 
 namespace {
 
-// `ugvwatch sim` on a free loopback port, with `faults` (its command-line flags).
-class SimProcess {
- public:
-  explicit SimProcess(const std::vector<std::string>& faults) : process_(argv(faults)) {
-    const std::string prefix = "UTM-30LX-EW on tcp://127.0.0.1:";
-    if (!process_.wait_for_stdout(prefix, 20s)) throw std::runtime_error("sim did not start: " + process_.err());
-    // Up to the end of that line: the port is what follows the prefix.
-    process_.wait_for_stdout("\n", 1s);
-    const auto& out = process_.out();
-    port_ = static_cast<std::uint16_t>(std::stoi(out.substr(out.find(prefix) + prefix.size())));
-  }
-  ~SimProcess() { ::kill(process_.pid(), SIGTERM); }
-  [[nodiscard]] std::uint16_t port() const { return port_; }
-  [[nodiscard]] std::string address() const { return "tcp://127.0.0.1:" + std::to_string(port_); }
-
- private:
-  static std::vector<std::string> argv(const std::vector<std::string>& faults) {
-    std::vector<std::string> a = {UGVWATCH_CLI_PATH, "sim", "--port", "0", "--scene", "gym_static", "--seconds", "60"};
-    a.insert(a.end(), faults.begin(), faults.end());
-    return a;
-  }
-  testing::ChildProcess process_;
-  std::uint16_t port_ = 0;
-};
+using testing::SimProcess;
 
 std::vector<std::string> daemon_argv(const std::string& laser, std::uint16_t alarm_port) {
   return {UGVWATCH_DAEMON_PATH,
@@ -132,7 +110,7 @@ TEST_CASE("logs: a failing alarm destination is logged at once, then not once pe
     testing::UdpCollector taken;
     closed_port = taken.port();
   }
-  SimProcess sim({});
+  SimProcess sim;
   auto argv = daemon_argv(sim.address(), closed_port);
   argv.insert(argv.end(), {"--set", "alarm.send_empty=true"});  // a datagram every cycle, 40 a second
   testing::ChildProcess daemon(argv);

@@ -17,7 +17,7 @@
 #pragma once
 
 #include <cstdint>
-#include <deque>
+#include <boost/circular_buffer.hpp>
 #include <optional>
 
 namespace ugvwatch::hokuyo {
@@ -90,7 +90,8 @@ class DeviceClock {
   // Drift tracking.
   std::optional<std::int64_t> latency_ns_;  // constant transport latency, fixed once per session
   std::int64_t sync_offset_ns_ = 0;          // the offset the TM exchange (or bootstrap) gave
-  std::deque<WindowMinimum> windows_;
+  // The last kMaxWindows, the oldest overwritten: a ring, so that a scan never allocates.
+  boost::circular_buffer<WindowMinimum> windows_{kMaxWindows};
   std::optional<WindowMinimum> current_window_;
 };
 

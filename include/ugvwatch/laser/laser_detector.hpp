@@ -34,6 +34,8 @@ class LaserDetector {
   Segmenter segmenter_;
   FeatureExtractor extractor_;
   std::vector<Cluster> clusters_;
+  std::vector<LaserDetection> spare_detections_;  // storage of detections a scan had fewer of
+  std::size_t prepared_beams_ = 0;                // the scan size the storage was made for
   std::vector<double> features_;
 };
 

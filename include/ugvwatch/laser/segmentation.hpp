@@ -61,8 +61,8 @@ class Segmenter {
   explicit Segmenter(SegmentationParams params = {});
 
   [[nodiscard]] std::vector<Cluster> segment(const Scan& scan);
-  // Same, reusing the storage of the clusters already in `out`: with a stable scene no allocation
-  // happens after warm-up.
+  // Same, reusing the storage of the clusters already in `out`: after the first scan of a size
+  // (and of an `out` vector), no allocation.
   void segment(const Scan& scan, std::vector<Cluster>& out);
 
   [[nodiscard]] const SegmentationParams& params() const { return params_; }
@@ -92,6 +92,8 @@ class Segmenter {
   std::vector<std::size_t> parent_;
   std::vector<std::size_t> group_size_;
   std::vector<std::ptrdiff_t> group_slot_;
+  std::vector<Cluster> spare_clusters_;  // storage of clusters a scan had fewer of
+  std::size_t prepared_beams_ = 0;       // the scan size the storage was made for
 };
 
 }  // namespace ugvwatch::laser

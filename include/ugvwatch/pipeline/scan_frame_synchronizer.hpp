@@ -18,7 +18,7 @@
 
 #include <array>
 #include <cstdint>
-#include <deque>
+#include <boost/circular_buffer.hpp>
 #include <optional>
 #include <vector>
 
@@ -98,8 +98,11 @@ class ScanFrameSynchronizer {
 
   SyncOptions options_;
   bool camera_live_ = false;
-  std::deque<Waiting> scans_;
-  std::deque<Buffered> frames_;
+  // Rings, not deques: a deque frees and allocates blocks as it goes round, at every few scans.
+  // They grow (doubling) only past the most that ever waited, so the laser path stops allocating
+  // after warm-up (docs/design.md, "Memory").
+  boost::circular_buffer<Waiting> scans_;
+  boost::circular_buffer<Buffered> frames_;
   std::vector<Scan> spare_scans_;
   std::vector<Frame> spare_frames_;
   const Frame* head_frame_ = nullptr;

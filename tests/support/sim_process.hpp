@@ -1,0 +1,42 @@
+// `ugvwatch sim` as a process of its own: a simulated UTM-30LX-EW on a free loopback port, so that
+// its threads are not the test's. Needs UGVWATCH_CLI_PATH, the built `ugvwatch`.
+#pragma once
+
+#include <csignal>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "support/child_process.hpp"
+
+namespace ugvwatch::testing {
+
+// `ugvwatch sim` on a free loopback port, with `faults` (its command-line flags).
+class SimProcess {
+ public:
+  // Serves for `seconds`, then ends by itself (a test that dies leaves no server behind for long).
+  explicit SimProcess(const std::vector<std::string>& faults = {}, int seconds = 60)
+      : process_(argv(faults, seconds)) {
+    const std::string prefix = "UTM-30LX-EW on tcp://127.0.0.1:";
+    if (!process_.wait_for_stdout(prefix, std::chrono::seconds(20))) throw std::runtime_error("sim did not start: " + process_.err());
+    // Up to the end of that line: the port is what follows the prefix.
+    process_.wait_for_stdout("\n", std::chrono::seconds(1));
+    const auto& out = process_.out();
+    port_ = static_cast<std::uint16_t>(std::stoi(out.substr(out.find(prefix) + prefix.size())));
+  }
+  ~SimProcess() { ::kill(process_.pid(), SIGTERM); }
+  [[nodiscard]] std::uint16_t port() const { return port_; }
+  [[nodiscard]] std::string address() const { return "tcp://127.0.0.1:" + std::to_string(port_); }
+
+ private:
+  static std::vector<std::string> argv(const std::vector<std::string>& faults, int seconds) {
+    std::vector<std::string> a = {UGVWATCH_CLI_PATH, "sim",     "--port",    "0", "--scene", "gym_static",
+                                  "--seconds",       std::to_string(seconds)};
+    a.insert(a.end(), faults.begin(), faults.end());
+    return a;
+  }
+  ChildProcess process_;
+  std::uint16_t port_ = 0;
+};
+
+}  // namespace ugvwatch::testing
