@@ -13,7 +13,7 @@ ugvwatch_test(test_camera
 target_include_directories(test_camera PRIVATE ${PROJECT_SOURCE_DIR}/drivers/camera)
 # Aravis' fake GigE camera answers on the loopback's GVCP port, which only one camera can hold.
 ugvwatch_test(test_camera_gige
-  SOURCES test_aravis_fake_camera.cpp
+  SOURCES test_aravis_fake_camera.cpp test_aravis_threads.cpp
   LIBS ugvwatch_camera opencv_imgproc
   TIMEOUT 120 RESOURCE_LOCK gige_loopback)
 target_include_directories(test_camera_gige PRIVATE ${PROJECT_SOURCE_DIR}/drivers/camera)

@@ -51,6 +51,11 @@ class ChildProcess {
     return true;
   }
 
+  // SIGSTOP freezes the process (a device that stops answering), SIGCONT thaws it.
+  void signal(int number) {
+    if (pid_ > 0) ::kill(pid_, number);
+  }
+
   void kill() {
     if (pid_ <= 0) return;
     ::kill(pid_, SIGKILL);

@@ -5,6 +5,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -23,7 +27,7 @@ namespace {
 constexpr std::string_view kName = "aravis";
 constexpr int kStreamBuffers = 8;
 constexpr std::chrono::milliseconds kProbeTimeout{300};
-constexpr std::int64_t kExposureRefreshNs = 1'000'000'000;
+constexpr std::chrono::seconds kExposureRefresh{1};
 
 std::string describe(const std::string& id) {
   return id.empty() ? std::string("any camera") : "'" + id + "'";
@@ -123,6 +127,108 @@ void on_control_lost(ArvDevice* /*device*/, gpointer data) {
 void release_lost_flag(gpointer data, GClosure* /*closure*/) {
   delete static_cast<LostFlag*>(data);
 }
+
+// What the exposure monitor of an open camera shares with it: the monitor may still be inside a
+// read when the camera is closed after it stopped answering, so it owns its state.
+struct ExposureState {
+  ExposureState(ArvCamera* c, double f, LostFlag l) : camera(c), fps(f), lost(std::move(l)) {}
+  ArvCamera* camera;  // owned by the open camera, released only after the monitor is joined
+  double fps;
+  LostFlag lost;
+  std::atomic<std::int64_t> exposure_ns{0};  // written by the monitor, read by the grab path
+  std::mutex mutex;
+  std::condition_variable wake;
+  bool stopping = false;
+};
+
+// The exposure from ExposureTime; a camera without it is assumed to expose for half a frame
+// period. Called where the open camera is constructed, then on its monitor only: the camera's
+// features are never read from two threads at once (the grab path uses only the stream).
+void read_exposure(ExposureState& state) {
+  GError* error = nullptr;
+  const gboolean available = arv_camera_is_exposure_time_available(state.camera, &error);
+  if (error == nullptr && available) {
+    const double us = arv_camera_get_exposure_time(state.camera, &error);
+    if (error == nullptr && std::isfinite(us) && us >= 0.0) {
+      state.exposure_ns.store(static_cast<std::int64_t>(us * 1000.0), std::memory_order_relaxed);
+      return;
+    }
+  }
+  g_clear_error(&error);
+  state.exposure_ns.store(static_cast<std::int64_t>(0.5e9 / std::max(state.fps, 1.0)), std::memory_order_relaxed);
+}
+
+void monitor_exposure(const std::shared_ptr<ExposureState>& state) {
+  std::unique_lock lock(state->mutex);
+  for (;;) {
+    if (state->wake.wait_for(lock, kExposureRefresh, [&] { return state->stopping; })) return;
+    // A camera that stopped answering is not asked again: each read would be seconds of retries.
+    if (state->lost->load()) continue;
+    lock.unlock();
+    read_exposure(*state);
+    lock.lock();
+  }
+}
+
+// Releases cameras that stopped answering. Releasing one costs Aravis 5 to 10 s of GVCP retries
+// (docs/cameras.md), which must not keep the driver from looking for the camera again, so it
+// happens here, on one thread that the backend owns. Its destructor waits for the releases still
+// queued, so that no thread of ours (nor Aravis' stream and heartbeat threads, which a release
+// ends) outlives the backend (docs/reliability.md, "Threads and global state").
+class Releaser {
+ public:
+  Releaser() = default;
+  ~Releaser() {
+    {
+      std::lock_guard lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+  Releaser(const Releaser&) = delete;
+  Releaser& operator=(const Releaser&) = delete;
+
+  // The monitor is joined before the camera goes: it may still be reading from it.
+  void release(ArvCamera* camera, ArvStream* stream, std::thread monitor) {
+    {
+      std::lock_guard lock(mutex_);
+      jobs_.push_back({camera, stream, std::move(monitor)});
+    }
+    // Started with the first release: a camera that never dies costs no thread.
+    if (!thread_.joinable()) thread_ = std::thread([this] { run(); });
+    wake_.notify_one();
+  }
+
+ private:
+  struct Job {
+    ArvCamera* camera;
+    ArvStream* stream;
+    std::thread monitor;
+  };
+
+  void run() {
+    std::unique_lock lock(mutex_);
+    for (;;) {
+      wake_.wait(lock, [this] { return stopping_ || !jobs_.empty(); });
+      // Stopping still drains the queue: every camera handed over is released.
+      if (jobs_.empty()) return;
+      Job job = std::move(jobs_.front());
+      jobs_.pop_front();
+      lock.unlock();
+      if (job.monitor.joinable()) job.monitor.join();
+      g_object_unref(job.stream);
+      g_object_unref(job.camera);
+      lock.lock();
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<Job> jobs_;
+  bool stopping_ = false;
+  std::thread thread_;  // started and joined on the driver's side only, never on itself
+};
 
 // Applies the settings feature by feature. A feature the camera lacks, or a value outside its
 // range, is a warning: the camera still streams with what it has.
@@ -273,32 +379,42 @@ class Configurator {
 class AravisOpenCamera final : public OpenCamera {
  public:
   AravisOpenCamera(ArvCamera* camera, ArvStream* stream, LostFlag lost, std::string label, bool gige,
-                   double fps, bool auto_exposure)
+                   double fps, bool auto_exposure, std::shared_ptr<Releaser> releaser)
       : camera_(camera),
         stream_(stream),
         lost_(std::move(lost)),
         label_(std::move(label)),
-        auto_exposure_(auto_exposure),
-        fps_(fps),
         // About one second of frames: long enough to find a low-delay arrival, short enough to
         // follow the drift of the camera's clock.
         arrival_offset_(static_cast<std::size_t>(std::clamp(fps, 16.0, 256.0))),
         // GigE Vision 1.x block ids are 16 bits and skip 0; USB3 Vision ids are 64 bits.
-        gaps_(gige ? 65536 : 0, 1) {
-    refresh_exposure();
+        gaps_(gige ? 65536 : 0, 1),
+        releaser_(std::move(releaser)),
+        exposure_(std::make_shared<ExposureState>(camera, fps, lost_)) {
+    read_exposure(*exposure_);
+    // Under auto exposure the exposure is read again once a second. That read is a GVCP
+    // transaction, which a camera that stopped answering makes last seconds of retries: on the
+    // grab path it would hold up the frames already received and the driver's notice of the loss,
+    // so it has a thread of its own, owned and joined by the camera (docs/cameras.md).
+    if (auto_exposure) monitor_ = std::thread([state = exposure_] { monitor_exposure(state); });
   }
 
   ~AravisOpenCamera() override {
+    {
+      std::lock_guard lock(exposure_->mutex);
+      exposure_->stopping = true;
+    }
+    exposure_->wake.notify_all();
     if (lost_->load()) {
-      // Releasing a GigE camera that no longer answers blocks on GVCP retries for 5 to 10 s (the
-      // stream and the control channel are each closed with register writes). That happens on a
-      // thread of its own, so that the driver can look for the camera again (and stop) at once.
-      std::thread([camera = camera_, stream = stream_] {
-        g_object_unref(stream);
-        g_object_unref(camera);
-      }).detach();
+      // The monitor may be inside a read the dead camera never answers, and releasing the camera
+      // blocks on GVCP retries for 5 to 10 s (the stream and the control channel are each closed
+      // with register writes): both are left to the backend's releaser, which joins the monitor
+      // before the camera goes, so that the driver can look for the camera again (and stop) at once.
+      releaser_->release(camera_, stream_, std::move(monitor_));
       return;
     }
+    // A camera that answers: the monitor ends within one read.
+    if (monitor_.joinable()) monitor_.join();
     GError* error = nullptr;
     arv_camera_stop_acquisition(camera_, &error);
     if (error != nullptr) spdlog::debug("aravis: camera {}: stopping: {}", label_, take_message(error));
@@ -371,41 +487,24 @@ class AravisOpenCamera final : public OpenCamera {
   // clock. The device stamp moved onto the host clock by the least-delayed leader of the last
   // second gives the end of the exposure without the network's jitter.
   std::int64_t exposure_middle(ArvBuffer* buffer) {
-    if (auto_exposure_ && monotonic_ns() - exposure_read_mono_ns_ > kExposureRefreshNs) refresh_exposure();
+    const std::int64_t exposure_ns = exposure_->exposure_ns.load(std::memory_order_relaxed);
     const auto system_ns = static_cast<std::int64_t>(arv_buffer_get_system_timestamp(buffer));
     const auto device_ns = static_cast<std::int64_t>(arv_buffer_get_timestamp(buffer));
     // Aravis copies the system stamp into the device stamp when the camera has no clock.
-    if (device_ns == 0 || device_ns == system_ns) return system_ns - exposure_ns_ / 2;
-    return arrival_offset_.map(device_ns + exposure_ns_, system_ns) - exposure_ns_ / 2;
-  }
-
-  void refresh_exposure() {
-    exposure_read_mono_ns_ = monotonic_ns();
-    GError* error = nullptr;
-    const gboolean available = arv_camera_is_exposure_time_available(camera_, &error);
-    if (error == nullptr && available) {
-      const double us = arv_camera_get_exposure_time(camera_, &error);
-      if (error == nullptr && std::isfinite(us) && us >= 0.0) {
-        exposure_ns_ = static_cast<std::int64_t>(us * 1000.0);
-        return;
-      }
-    }
-    g_clear_error(&error);
-    // Unknown: the exposure lies somewhere within the frame period; take half of it.
-    exposure_ns_ = static_cast<std::int64_t>(0.5e9 / std::max(fps_, 1.0));
+    if (device_ns == 0 || device_ns == system_ns) return system_ns - exposure_ns / 2;
+    return arrival_offset_.map(device_ns + exposure_ns, system_ns) - exposure_ns / 2;
   }
 
   ArvCamera* camera_;
   ArvStream* stream_;
   LostFlag lost_;
   std::string label_;
-  bool auto_exposure_;
-  double fps_;
-  std::int64_t exposure_ns_ = 0;
-  std::int64_t exposure_read_mono_ns_ = 0;
   ArrivalOffsetFilter arrival_offset_;
   FrameCounterGaps gaps_;
   Mono8Converter converter_;
+  std::shared_ptr<Releaser> releaser_;
+  std::shared_ptr<ExposureState> exposure_;
+  std::thread monitor_;  // under auto exposure only
 };
 
 class AravisBackend final : public CameraBackend {
@@ -470,12 +569,15 @@ class AravisBackend final : public CameraBackend {
     spdlog::info("aravis: camera {} streaming, {:.1f} fps, {} byte frames", label, fps, payload);
     return {std::make_unique<AravisOpenCamera>(camera, stream, std::move(lost), label,
                                                arv_camera_is_gv_device(camera) != FALSE, fps,
-                                               !settings_.exposure_us.has_value()),
+                                               !settings_.exposure_us.has_value(), releaser_),
             {}};
   }
 
  private:
   config::CameraSettings settings_;
+  // Shared with the open cameras, which hand it what they cannot release at once; the last owner
+  // to go (normally the backend, after the driver thread has closed its camera) joins it.
+  std::shared_ptr<Releaser> releaser_ = std::make_shared<Releaser>();
 };
 
 }  // namespace
