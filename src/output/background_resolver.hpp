@@ -2,8 +2,10 @@
 // next attempt, never a datagram: the output thread only queues requests and collects answers.
 #pragma once
 
+#include <condition_variable>
 #include <cstddef>
-#include <memory>
+#include <deque>
+#include <mutex>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -15,9 +17,9 @@ namespace ugvwatch::output::detail {
 class BackgroundResolver {
  public:
   explicit BackgroundResolver(Resolver resolver);
-  // Never waits for a lookup under way (getaddrinfo cannot be cancelled and may take many
-  // seconds without DNS): that lookup finishes on its own and its answer is dropped, so a daemon
-  // still stops within its deadline.
+  // Joins the thread: requests not yet started are dropped, a lookup under way is waited for.
+  // getaddrinfo cannot be cancelled, so that wait is bounded instead: the thread's own DNS
+  // resolver gives up after 1 s per name server (see bound_dns_lookups in the .cpp).
   ~BackgroundResolver();
   BackgroundResolver(const BackgroundResolver&) = delete;
   BackgroundResolver& operator=(const BackgroundResolver&) = delete;
@@ -29,11 +31,15 @@ class BackgroundResolver {
   void take(std::vector<std::pair<std::size_t, Resolution>>& answers);
 
  private:
-  struct State;  // shared with the thread, which may outlive this object
-  static void run(const std::shared_ptr<State>& state);
+  void run();
 
-  std::shared_ptr<State> state_;
-  std::thread thread_;  // started with the first request
+  Resolver resolver_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<std::pair<std::size_t, config::HostPort>> requests_;
+  std::vector<std::pair<std::size_t, Resolution>> answers_;
+  bool stopping_ = false;
+  std::thread thread_;  // started with the first request, by the owner's thread only
 };
 
 }  // namespace ugvwatch::output::detail

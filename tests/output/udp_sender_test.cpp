@@ -8,6 +8,9 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include <resolv.h>
+
+#include "common/thread_count.hpp"
 #include "output/loopback_socket.hpp"
 #include "output/message_fixtures.hpp"
 #include "ugvwatch/common/clock.hpp"
@@ -218,27 +221,42 @@ TEST_CASE("output: a name that does not resolve is retried in the background", "
   CHECK(named_received == sent + 1);  // every datagram to the number, the last also to the name
 }
 
-TEST_CASE("output: closing the sender does not wait for a lookup under way", "[output][sender]") {
-  // A DNS server that does not answer must not hold up a daemon that is stopping.
+TEST_CASE("output: closing the sender waits for a lookup under way, which a silent DNS server cannot stretch",
+          "[output][sender][threads]") {
+  // The lookup thread is joined, so none outlives the sender (or the process); that join is short
+  // because the thread's own DNS lookups give up after 1 s per server. The server here is a real
+  // UDP socket that never answers (glibc's resolver state is per thread, so pointing the lookup
+  // thread at it changes nothing for anyone else).
+  LoopbackSocket silent_dns("127.0.0.1");
+  REQUIRE(silent_dns.ok());
   struct Lookup {
     std::atomic<int> calls{0};
     std::atomic<bool> started{false};
-    std::atomic<bool> release{false};
     std::atomic<bool> finished{false};
+    std::string error;  // written before `finished`
   };
   auto lookup = std::make_shared<Lookup>();
-  UdpSenderOptions options = to({"alarm-base:5600"});
+  sockaddr_in server{};
+  server.sin_family = AF_INET;
+  server.sin_port = htons(silent_dns.port());
+  server.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  UdpSenderOptions options = to({"alarm-base.invalid:5600"});
   options.resolve_retry_interval = 1ms;
-  options.resolver = [lookup](const config::HostPort&) {
-    if (lookup->calls.fetch_add(1) > 0) {
-      lookup->started = true;
-      // Bounded, so the thread ends even if the test fails.
-      const auto deadline = monotonic_ns() + 5'000'000'000;
-      while (!lookup->release && monotonic_ns() < deadline) std::this_thread::sleep_for(1ms);
-      lookup->finished = true;
-    }
-    return Resolution{{}, "cannot resolve alarm-base: no answer"};
+  options.resolver = [lookup, server](const config::HostPort& endpoint) {
+    // The first call is the sender's own, at open, on this test's thread: not through the silent server.
+    if (lookup->calls.fetch_add(1) == 0) return Resolution{{}, "cannot resolve alarm-base.invalid: not yet"};
+    // The thread's resolver as the sender set it up (initialised here if it did not), pointed at
+    // the silent server.
+    if ((_res.options & RES_INIT) == 0) res_init();
+    _res.nscount = 1;
+    _res.nsaddr_list[0] = server;
+    lookup->started = true;
+    auto resolution = resolve_with_getaddrinfo(endpoint);
+    lookup->error = resolution.error;
+    lookup->finished = true;
+    return resolution;
   };
+  const auto threads_before = test::thread_count();
   auto sender = open_sender(options);
   const auto deadline = monotonic_ns() + 2'000'000'000;
   while (!lookup->started && monotonic_ns() < deadline) {
@@ -246,12 +264,13 @@ TEST_CASE("output: closing the sender does not wait for a lookup under way", "[o
     std::this_thread::sleep_for(2ms);
   }
   REQUIRE(lookup->started);
+  const auto start = std::chrono::steady_clock::now();
   sender.reset();
-  CHECK_FALSE(lookup->finished);  // the destructor returned while the lookup was still running
-  lookup->release = true;
-  const auto end = monotonic_ns() + 5'000'000'000;
-  while (!lookup->finished && monotonic_ns() < end) std::this_thread::sleep_for(1ms);
-  CHECK(lookup->finished);
+  const auto took = std::chrono::steady_clock::now() - start;
+  CHECK(took < 2500ms);  // 1 s against the one silent server, not resolv.conf's 5 s twice
+  CHECK(test::thread_count_settles_at(threads_before, 200ms));
+  REQUIRE(lookup->finished);  // the destructor waited for it
+  CHECK_THAT(lookup->error, Catch::StartsWith("cannot resolve alarm-base.invalid"));
 }
 
 TEST_CASE("output: localhost resolves through getaddrinfo to a loopback address", "[output][sender]") {

@@ -31,8 +31,9 @@ struct Resolution {
 };
 
 // Resolves a destination; the default uses getaddrinfo (numeric hosts without any lookup). It is
-// called from a background thread, which a lookup under way lets outlive the sender: a resolver
-// must own what it uses (capture by value or shared_ptr).
+// called from a background thread that the sender joins when it is destroyed, waiting for a
+// lookup under way: a resolver must return in bounded time (the default's DNS lookups on that
+// thread give up after 1 s per name server, docs/reliability.md).
 using Resolver = std::function<Resolution(const config::HostPort&)>;
 [[nodiscard]] Resolution resolve_with_getaddrinfo(const config::HostPort& endpoint);
 
