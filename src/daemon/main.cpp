@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <iostream>
+#include <opencv2/core/utility.hpp>
 
 #include "ugvwatch/common/logging.hpp"
 #include "ugvwatch/config/load.hpp"
@@ -54,6 +55,15 @@ int main(int argc, char** argv) {
   }
 
   options.log_level = log_level;
+
+  // OpenCV's thread count belongs to the whole process, so the process decides it, here, once. The
+  // vision stage already spreads a scan's clusters over pipeline.workers threads of its own;
+  // OpenCV's pool inside each resize and HOG evaluation would only oversubscribe the cores the
+  // laser needs (docs/reliability.md, "Threads and global state").
+  const int opencv_threads = cv::getNumThreads();
+  cv::setNumThreads(0);
+  spdlog::info("OpenCV's own thread pool off (it had {} threads): vision runs on pipeline.workers = {} threads",
+               opencv_threads, config.pipeline.workers);
 
   // Signals are taken synchronously by the main thread (sigtimedwait); every thread started from
   // here on inherits the blocked mask, so no handler ever runs on a driver or pipeline thread.

@@ -1,7 +1,5 @@
 #include "vision_stage.hpp"
 
-#include <opencv2/core/utility.hpp>
-
 #include "ugvwatch/vision/frame_size.hpp"
 
 namespace ugvwatch::daemon {
@@ -11,9 +9,9 @@ VisionStage::VisionStage(std::unique_ptr<vision::VisionDetector> detector, confi
     : detector_(std::move(detector)),
       calibration_(std::move(calibration)),
       workspaces_(static_cast<std::size_t>(std::max(0, extra_threads)) + 1) {
-  // The clusters of a scan are already spread over pipeline.workers threads; OpenCV's own thread
-  // pool inside each HOG evaluation would only oversubscribe the cores.
-  cv::setNumThreads(0);
+  // OpenCV's thread count is process-wide, so it is not the stage's to change: ugvwatchd's main()
+  // turns OpenCV's own pool off once for the process (docs/reliability.md, "Threads and global
+  // state"); whoever else builds a stage keeps the setting it chose.
   for (std::size_t i = 0; i + 1 < workspaces_.size(); ++i) threads_.emplace_back([this, i] { worker(i); });
 }
 

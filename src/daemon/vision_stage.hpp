@@ -7,6 +7,8 @@
 // is not classified (the cycle is laser-only). An exception of the vision module on a helper
 // thread is caught there and rethrown from classify() on the pipeline thread, whose boundary turns
 // it into a laser-only cycle (docs/reliability.md): it never reaches std::terminate.
+//
+// The stage's parallelism is its own helpers; it leaves OpenCV's process-wide thread count alone.
 #pragma once
 
 #include <condition_variable>

@@ -24,3 +24,6 @@ ugvwatch_test(test_daemon_logs SOURCES test_daemon_logs.cpp
 target_compile_definitions(test_daemon_logs PRIVATE UGVWATCH_DAEMON_PATH="$<TARGET_FILE:ugvwatchd>"
   UGVWATCH_CLI_PATH="$<TARGET_FILE:ugvwatch>")
 add_dependencies(test_daemon_logs ugvwatchd ugvwatch)
+# The vision stage on its own: its header is the daemon's, not the library's public one.
+ugvwatch_test(test_vision_stage SOURCES test_vision_stage.cpp LIBS ugvwatch_daemon TIMEOUT 60)
+target_include_directories(test_vision_stage PRIVATE ${PROJECT_SOURCE_DIR}/src/daemon)
