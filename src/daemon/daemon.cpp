@@ -2,6 +2,7 @@
 
 #include <csignal>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <thread>
 
@@ -69,6 +70,24 @@ void guarded(std::string_view thread_name, Body&& body, Failed&& failed) noexcep
     spdlog::critical("{} thread: its failure could not be handled", thread_name);
   }
 }
+
+// Plays a recording's stream `passes` times in a row, from `first` (already open) on, each further
+// pass opened afresh and shifted by `pass_ns`, until the end or `stop`. Laser and camera alike.
+template <typename Source, typename Item>
+void play_passes(std::shared_ptr<Source> first, const std::string& dir, int passes, std::int64_t pass_ns,
+                 double speed, const std::function<void(const Item&)>& deliver, const std::atomic<bool>& stop) {
+  // Held here, not in a capture, so that a pass's files are closed when the next pass opens its own.
+  std::shared_ptr<Source> source = std::move(first);
+  for (int pass = 0; pass < passes && !stop; ++pass) {
+    if (pass > 0) {
+      auto reopened = Source::open(dir);
+      if (!reopened) break;
+      source = std::make_shared<Source>(std::move(reopened).value());
+      source->set_time_offset(pass * pass_ns);
+    }
+    source->run(speed, deliver, [&] { return !stop.load(); });
+  }
+}
 }  // namespace
 
 Daemon::Daemon(DaemonOptions options, config::Config config) : options_(std::move(options)), config_(std::move(config)) {}
@@ -121,90 +140,7 @@ std::unique_ptr<Components> Daemon::build(const config::Config& config, std::str
   if (before_cycle_) c->pipeline->set_before_cycle_hook(before_cycle_);
 
   if (c->replay) {
-    auto replay = replay::LaserReplay::open(options_.replay_directory);
-    if (!replay) {
-      error = "--replay: " + replay.error().message;
-      return nullptr;
-    }
-    const auto interval = static_cast<std::int64_t>(1e9 / config.alarm.heartbeat_hz);
-    c->sink->set_replay_heartbeat(interval, [raw = c.get()](std::int64_t recorded_ns, output::HeartbeatMessage& hb) {
-      raw->fill_heartbeat(hb, recorded_ns, true);
-    });
-    c->laser_state = SensorState::ok;
-    // Each further pass is shifted to start a second after the previous one ended, laser and
-    // camera alike, so that stamps keep increasing and scans still meet their frames.
-    std::int64_t pass_ns = 0;
-    if (options_.replay_passes > 1) {
-      const auto span = recording_span_ns(options_.replay_directory);
-      if (!span) {
-        error = "--replay: " + span.error().message;
-        return nullptr;
-      }
-      pass_ns = span.value() + 1'000'000'000;
-    }
-    if (replay_frames) {
-      auto frames = camera::CameraReplay::open(options_.replay_directory);
-      if (!frames) {
-        error = "--replay: " + frames.error().message;
-        return nullptr;
-      }
-      // The first frame's size is judged before anything runs, so that a replay's heartbeats do
-      // not depend on how far its readers got; later frames pass the same gate.
-      if (auto peek = camera::CameraReplay::open(options_.replay_directory)) {
-        if (const Frame* first = peek.value().next_frame()) c->admit_frame(*first);
-      }
-      c->set_camera_driver_state(SensorState::ok, "replaying the recorded frames");
-      c->camera_replay_thread = std::thread([raw = c.get(), speed = options_.replay_speed, passes = options_.replay_passes,
-                                             pass_ns, dir = options_.replay_directory,
-                                             first = std::make_shared<camera::CameraReplay>(std::move(frames).value())]() mutable {
-        guarded(
-            "camera replay",
-            [&] {
-              // Taken out of the capture, so that a pass's files are closed when the next pass opens its own.
-              std::shared_ptr<camera::CameraReplay> source = std::move(first);
-              for (int pass = 0; pass < passes && !raw->replay_stop; ++pass) {
-                if (pass > 0) {
-                  auto reopened = camera::CameraReplay::open(dir);
-                  if (!reopened) break;
-                  source = std::make_shared<camera::CameraReplay>(std::move(reopened).value());
-                  source->set_time_offset(pass * pass_ns);
-                }
-                source->run(
-                    speed, [&](const Frame& f) {
-                      if (raw->admit_frame(f)) raw->pipeline->offer_frame(f);
-                    },
-                    [&] { return !raw->replay_stop.load(); });
-              }
-            },
-            [&](const std::string& what) { raw->set_camera_driver_state(SensorState::down, "replay: " + what); });
-        // Frames are over: scans that still wait for one go on without.
-        raw->pipeline->set_camera_live(false);
-      });
-    }
-    c->replay_thread = std::thread([raw = c.get(), speed = options_.replay_speed, passes = options_.replay_passes,
-                                    pass_ns, dir = options_.replay_directory,
-                                    first = std::make_shared<replay::LaserReplay>(std::move(replay).value())]() mutable {
-      // A failure ends the replay where it happened, like the end of the recording.
-      guarded(
-          "laser replay",
-          [&] {
-            std::shared_ptr<replay::LaserReplay> source = std::move(first);
-            for (int pass = 0; pass < passes && !raw->replay_stop; ++pass) {
-              if (pass > 0) {
-                auto reopened = replay::LaserReplay::open(dir);
-                if (!reopened) break;
-                source = std::make_shared<replay::LaserReplay>(std::move(reopened).value());
-                source->set_time_offset(pass * pass_ns);
-              }
-              source->run(
-                  speed, [&](const Scan& scan) { raw->pipeline->offer_scan(scan); },
-                  [&] { return !raw->replay_stop.load(); });
-            }
-          },
-          [](const std::string&) {});
-      raw->pipeline->end_of_input();
-      raw->replay_done = true;
-    });
+    if (!start_replay(*c, error)) return nullptr;
     return c;
   }
 
@@ -222,6 +158,78 @@ std::unique_ptr<Components> Daemon::build(const config::Config& config, std::str
   }
   c->make_laser_driver(config);
   return c;
+}
+
+bool Daemon::start_replay(Components& c, std::string& error) {
+  auto replay = replay::LaserReplay::open(options_.replay_directory);
+  if (!replay) {
+    error = "--replay: " + replay.error().message;
+    return false;
+  }
+  const auto interval = static_cast<std::int64_t>(1e9 / c.config.alarm.heartbeat_hz);
+  c.sink->set_replay_heartbeat(interval, [raw = &c](std::int64_t recorded_ns, output::HeartbeatMessage& hb) {
+    raw->fill_heartbeat(hb, recorded_ns, true);
+  });
+  c.laser_state = SensorState::ok;
+  // Each further pass is shifted to start a second after the previous one ended, laser and
+  // camera alike, so that stamps keep increasing and scans still meet their frames.
+  std::int64_t pass_ns = 0;
+  if (options_.replay_passes > 1) {
+    const auto span = recording_span_ns(options_.replay_directory);
+    if (!span) {
+      error = "--replay: " + span.error().message;
+      return false;
+    }
+    pass_ns = span.value() + 1'000'000'000;
+  }
+  const auto& dir = options_.replay_directory;
+  const auto speed = options_.replay_speed;
+  const auto passes = options_.replay_passes;
+  if (c.replay_frames) {
+    auto frames = camera::CameraReplay::open(dir);
+    if (!frames) {
+      error = "--replay: " + frames.error().message;
+      return false;
+    }
+    // The first frame's size is judged before anything runs, so that a replay's heartbeats do
+    // not depend on how far its readers got; later frames pass the same gate.
+    if (auto peek = camera::CameraReplay::open(dir)) {
+      if (const Frame* first = peek.value().next_frame()) c.admit_frame(*first);
+    }
+    c.set_camera_driver_state(SensorState::ok, "replaying the recorded frames");
+    c.camera_replay_thread = std::thread(
+        [raw = &c, speed, passes, pass_ns, dir,
+         first = std::make_shared<camera::CameraReplay>(std::move(frames).value())]() mutable {
+          guarded(
+              "camera replay",
+              [&] {
+                play_passes<camera::CameraReplay, Frame>(
+                    std::move(first), dir, passes, pass_ns, speed,
+                    [raw](const Frame& f) {
+                      if (raw->admit_frame(f)) raw->pipeline->offer_frame(f);
+                    },
+                    raw->replay_stop);
+              },
+              [&](const std::string& what) { raw->set_camera_driver_state(SensorState::down, "replay: " + what); });
+          // Frames are over: scans that still wait for one go on without.
+          raw->pipeline->set_camera_live(false);
+        });
+  }
+  c.replay_thread = std::thread([raw = &c, speed, passes, pass_ns, dir,
+                                 first = std::make_shared<replay::LaserReplay>(std::move(replay).value())]() mutable {
+    // A failure ends the replay where it happened, like the end of the recording.
+    guarded(
+        "laser replay",
+        [&] {
+          play_passes<replay::LaserReplay, Scan>(
+              std::move(first), dir, passes, pass_ns, speed, [raw](const Scan& scan) { raw->pipeline->offer_scan(scan); },
+              raw->replay_stop);
+        },
+        [](const std::string&) {});
+    raw->pipeline->end_of_input();
+    raw->replay_done = true;
+  });
+  return true;
 }
 
 void Daemon::tick(Components& c) {

@@ -18,6 +18,18 @@ namespace {
 
 using config::ReloadScope;
 
+bool changed(const config::ConfigChanges& changes, std::string_view key) {
+  return std::any_of(changes.changes.begin(), changes.changes.end(),
+                     [key](const config::SettingChange& c) { return c.key == key; });
+}
+
+bool changed_in(const config::ConfigChanges& changes, std::string_view section) {
+  return std::any_of(changes.changes.begin(), changes.changes.end(), [section](const config::SettingChange& c) {
+    return c.key.size() > section.size() && c.key.compare(0, section.size(), section) == 0 &&
+           c.key[section.size()] == '.';
+  });
+}
+
 // Settings that cannot change while the process runs keep their running values.
 void keep_process_settings(const config::Config& running, config::Config& next,
                            const config::ConfigChanges& changes) {
@@ -30,16 +42,143 @@ void keep_process_settings(const config::Config& running, config::Config& next,
   next.replay = running.replay;
 }
 
-bool changed(const config::ConfigChanges& changes, std::string_view key) {
-  return std::any_of(changes.changes.begin(), changes.changes.end(),
-                     [key](const config::SettingChange& c) { return c.key == key; });
+// Which parts a set of changes makes new.
+struct ReloadPlan {
+  bool recording = false;
+  bool laser = false;
+  bool camera = false;
+  bool stages = false;
+  bool output = false;
+  bool odometry = false;
+  bool tracking = false;  // the tracks start afresh
+  bool log_level = false;
+};
+
+ReloadPlan plan_reload(const config::ConfigChanges& changes, bool replay) {
+  ReloadPlan plan;
+  const bool live_sensors = !replay;
+  // The recorder's restart takes the sensors along: a new recording starts with a sensor's
+  // handshake, and the drivers feed the recorders they were made with.
+  plan.recording = live_sensors && changes.affects(ReloadScope::recorder);
+  plan.laser = live_sensors && (plan.recording || changes.affects(ReloadScope::laser_driver));
+  plan.camera = live_sensors && (plan.recording || changes.affects(ReloadScope::camera_driver));
+  // A camera of another size or backend needs a vision stage made for it.
+  plan.stages = changes.affects(ReloadScope::detectors) || changes.affects(ReloadScope::camera_driver);
+  plan.output = changes.affects(ReloadScope::output);
+  plan.odometry = live_sensors && (changed(changes, "tracking.enabled") || changed(changes, "tracking.odometry"));
+  plan.tracking = changed_in(changes, "tracking");
+  plan.log_level = changed(changes, "node.log_level");
+  if (replay && (changes.affects(ReloadScope::recorder) || changes.affects(ReloadScope::laser_driver) ||
+                 changes.affects(ReloadScope::camera_driver))) {
+    spdlog::info("reload: the sensor and recorder settings are not used on replay");
+  }
+  return plan;
 }
 
-bool changed_in(const config::ConfigChanges& changes, std::string_view section) {
-  return std::any_of(changes.changes.begin(), changes.changes.end(), [section](const config::SettingChange& c) {
-    return c.key.size() > section.size() && c.key.compare(0, section.size(), section) == 0 &&
-           c.key[section.size()] == '.';
-  });
+// The parts a reload builds before it replaces anything.
+struct NewParts {
+  std::optional<DetectionStages> stages;
+  std::unique_ptr<output::UdpSender> sender;
+  std::unique_ptr<OdometryInput> odometry;
+  std::optional<RecordingParts> recording;
+  std::unique_ptr<camera::Camera> camera;
+};
+
+// Builds what `plan` needs into `parts`; returns why it could not ("" when all is built).
+std::string build_parts(Components& c, const config::Config& next, const ReloadPlan& plan,
+                        const DaemonOptions& options, NewParts& parts) {
+  std::string error;
+  if (plan.stages) {
+    const bool camera_frames = c.replay ? c.replay_frames : next.camera.backend != config::CameraBackend::none;
+    parts.stages = make_detection_stages(next, camera_frames, error);
+    if (!parts.stages) return error;
+  }
+  if (plan.output) {
+    auto opened = output::UdpSender::open(output::sender_options(next.alarm));
+    if (!opened) return "alarm.destinations: " + opened.error().message;
+    parts.sender = std::move(opened).value();
+  }
+  if (plan.odometry && next.tracking.enabled && !next.tracking.odometry.empty()) {
+    auto opened = OdometryInput::open(next.tracking.odometry);
+    if (!opened) return opened.error().message;
+    parts.odometry = std::move(opened).value();
+  }
+  if (plan.recording) {
+    parts.recording = open_recording(next, error);
+    if (!parts.recording) return error;
+  }
+  if (plan.camera && next.camera.backend != config::CameraBackend::none) {
+    auto made = c.make_camera(next, options);
+    if (!made.ok()) return "camera: " + made.error;
+    parts.camera = std::move(made.camera);
+  }
+  return {};
+}
+
+// What needs no pause: the output under its lock, and the detection settings and stages, the
+// sink's settings and the odometry, which the pipeline thread takes between two cycles.
+void swap_between_cycles(Components& c, const config::Config& next, const ReloadPlan& plan, NewParts& parts) {
+  if (parts.sender) {
+    std::unique_ptr<output::UdpSender> replaced;
+    std::lock_guard lock(c.publisher_mutex);
+    replaced = c.publisher->replace_sender(next.node.name, std::move(parts.sender));
+  }
+  pipeline::StageUpdate update;
+  update.decision = decision_settings(next);
+  OdometryInput* odometry = parts.odometry.get();
+  if (plan.odometry) {
+    // Kept until the sink has let go of it (Daemon::tick).
+    if (c.odometry) c.replaced_odometry.push_back(std::move(c.odometry));
+    c.odometry = std::move(parts.odometry);
+  }
+  std::optional<std::pair<std::string, std::string>> model;
+  if (parts.stages) {
+    update.laser = std::move(parts.stages->laser);
+    update.replace_camera = true;
+    update.camera = std::move(parts.stages->camera);
+    c.set_frame_gate(parts.stages->frame_gate);
+    model.emplace(parts.stages->model_path, parts.stages->model_crc32);
+    spdlog::info("laser model: {} (crc32 {})", model->first, model->second);
+  }
+  update.also = [raw = &c, next, plan, odometry, model] {
+    raw->sink->apply(next, plan.tracking);
+    if (plan.odometry) raw->sink->set_odometry(odometry);
+    // With the stages it describes, so that no heartbeat names a model the cycles do not use.
+    if (model) raw->set_laser_model(model->first, model->second);
+  };
+  c.pipeline->update_between_cycles(std::move(update));
+}
+
+// The sensors and the recorder whose settings changed: the old stop, then the new start.
+void restart_sensors(Components& c, const config::Config& next, const ReloadPlan& plan, NewParts& parts) {
+  if (!plan.laser && !plan.camera) return;
+  if (plan.laser && c.laser) c.laser->stop();
+  if (plan.camera) {
+    if (c.camera) c.camera->stop();
+    c.camera.reset();
+  }
+  if (plan.recording) {
+    if (c.recording.laser) c.recording.laser->stop();
+    if (c.recording.camera) c.recording.camera->stop();
+    if (c.recording.writer) {
+      if (const auto st = c.recording.writer->close(); !st.ok()) spdlog::error("recording: {}", st.error().message);
+    }
+    c.recording = std::move(*parts.recording);
+  }
+  if (plan.laser) {
+    c.laser.reset();
+    c.make_laser_driver(next);
+    c.laser->start();
+  }
+  if (plan.camera) {
+    c.camera = std::move(parts.camera);
+    if (c.camera) {
+      c.set_camera_driver_state(SensorState::down, "opening the camera");
+      c.camera->start();
+    } else {
+      c.set_camera_driver_state(SensorState::off, "no camera configured");
+    }
+  }
 }
 
 }  // namespace
@@ -66,131 +205,22 @@ std::string Daemon::reload() {
     spdlog::info("reload: {} {} -> {} ({})", ch.key, ch.old_value, ch.new_value, config::to_string(ch.scope));
   }
   keep_process_settings(config_, next, changes);
+  const auto plan = plan_reload(changes, c.replay);
 
-  // What has to be new. The recorder's restart takes the sensors along: a new recording starts
-  // with a sensor's handshake, and the drivers feed the recorders they were made with.
-  const bool live_sensors = !c.replay;
-  const bool new_recording = live_sensors && changes.affects(ReloadScope::recorder);
-  const bool new_laser = live_sensors && (new_recording || changes.affects(ReloadScope::laser_driver));
-  const bool new_camera = live_sensors && (new_recording || changes.affects(ReloadScope::camera_driver));
-  // A camera of another size or backend needs a vision stage made for it.
-  const bool new_stages = changes.affects(ReloadScope::detectors) || changes.affects(ReloadScope::camera_driver);
-  const bool new_output = changes.affects(ReloadScope::output);
-  const bool new_odometry =
-      live_sensors && (changed(changes, "tracking.enabled") || changed(changes, "tracking.odometry"));
-  if (c.replay && (changes.affects(ReloadScope::recorder) || changes.affects(ReloadScope::laser_driver) ||
-                   changes.affects(ReloadScope::camera_driver))) {
-    spdlog::info("reload: the sensor and recorder settings are not used on replay");
+  NewParts parts;
+  if (const auto error = build_parts(c, next, plan, options_, parts); !error.empty()) {
+    spdlog::error("reload failed: {}; the running configuration stays", error);
+    return "running; reload failed: " + heartbeat_reason(error);
   }
-
-  // 1. Build every new part; the first that fails rejects the reload before anything is touched.
-  std::string error;
-  const auto reject = [&](std::string_view what) {
-    spdlog::error("reload failed: {}; the running configuration stays", what);
-    return "running; reload failed: " + heartbeat_reason(what);
-  };
-  std::optional<DetectionStages> stages;
-  if (new_stages) {
-    const bool camera_frames = c.replay ? c.replay_frames : next.camera.backend != config::CameraBackend::none;
-    stages = make_detection_stages(next, camera_frames, error);
-    if (!stages) return reject(error);
-  }
-  std::unique_ptr<output::UdpSender> sender;
-  if (new_output) {
-    auto opened = output::UdpSender::open(output::sender_options(next.alarm));
-    if (!opened) return reject("alarm.destinations: " + opened.error().message);
-    sender = std::move(opened).value();
-  }
-  std::unique_ptr<OdometryInput> odometry;
-  if (new_odometry && next.tracking.enabled && !next.tracking.odometry.empty()) {
-    auto opened = OdometryInput::open(next.tracking.odometry);
-    if (!opened) return reject(opened.error().message);
-    odometry = std::move(opened).value();
-  }
-  std::optional<RecordingParts> recording;
-  if (new_recording) {
-    recording = open_recording(next, error);
-    if (!recording) return reject(error);
-  }
-  std::unique_ptr<camera::Camera> camera;
-  if (new_camera && next.camera.backend != config::CameraBackend::none) {
-    auto made = c.make_camera(next, options_);
-    if (!made.ok()) return reject("camera: " + made.error);
-    camera = std::move(made.camera);
-  }
-
-  // 2. Swap in what needs no pause: the log level, the output, and the detection settings and
-  // stages, which the pipeline thread takes between two cycles.
-  if (changed(changes, "node.log_level")) {
+  if (plan.log_level) {
     if (!options_.log_level.empty()) {
       spdlog::info("reload: node.log_level stays {}, as --log-level says", options_.log_level);
     } else {
       configure_logging(next.node.log_level);
     }
   }
-  if (sender) {
-    std::unique_ptr<output::UdpSender> replaced;
-    {
-      std::lock_guard lock(c.publisher_mutex);
-      replaced = c.publisher->replace_sender(next.node.name, std::move(sender));
-    }
-  }
-  pipeline::StageUpdate update;
-  update.decision = decision_settings(next);
-  const bool restart_tracking = changed_in(changes, "tracking");
-  OdometryInput* new_odometry_input = odometry.get();
-  if (new_odometry) {
-    if (c.odometry) c.replaced_odometry.push_back(std::move(c.odometry));
-    c.odometry = std::move(odometry);
-  }
-  if (stages) {
-    update.laser = std::move(stages->laser);
-    update.replace_camera = true;
-    update.camera = std::move(stages->camera);
-    c.set_frame_gate(stages->frame_gate);
-  }
-  update.also = [sink = c.sink.get(), next, restart_tracking, new_odometry, new_odometry_input,
-                 raw = &c, model = stages ? std::optional<std::pair<std::string, std::string>>(
-                                                {stages->model_path, stages->model_crc32})
-                                          : std::nullopt] {
-    sink->apply(next, restart_tracking);
-    if (new_odometry) sink->set_odometry(new_odometry_input);
-    // With the stages it describes, so that no heartbeat names a model the cycles do not use.
-    if (model) raw->set_laser_model(model->first, model->second);
-  };
-  c.pipeline->update_between_cycles(std::move(update));
-  if (stages) spdlog::info("laser model: {} (crc32 {})", stages->model_path, stages->model_crc32);
-
-  // 3. The sensors and the recorder whose settings changed: the old stop, then the new start.
-  if (new_laser || new_camera) {
-    if (new_laser && c.laser) c.laser->stop();
-    if (new_camera) {
-      if (c.camera) c.camera->stop();
-      c.camera.reset();
-    }
-    if (new_recording) {
-      if (c.recording.laser) c.recording.laser->stop();
-      if (c.recording.camera) c.recording.camera->stop();
-      if (c.recording.writer) {
-        if (const auto st = c.recording.writer->close(); !st.ok()) spdlog::error("recording: {}", st.error().message);
-      }
-      c.recording = std::move(*recording);
-    }
-    if (new_laser) {
-      c.laser.reset();
-      c.make_laser_driver(next);
-      c.laser->start();
-    }
-    if (new_camera) {
-      c.camera = std::move(camera);
-      if (c.camera) {
-        c.set_camera_driver_state(SensorState::down, "opening the camera");
-        c.camera->start();
-      } else {
-        c.set_camera_driver_state(SensorState::off, "no camera configured");
-      }
-    }
-  }
+  swap_between_cycles(c, next, plan, parts);
+  restart_sensors(c, next, plan, parts);
 
   config_ = next;
   c.config = std::move(next);

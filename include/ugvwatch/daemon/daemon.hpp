@@ -60,6 +60,8 @@ class Daemon {
 
  private:
   std::unique_ptr<Components> build(const config::Config& config, std::string& error);
+  // --replay: the threads that read the recording's laser (and camera) streams into the pipeline.
+  bool start_replay(Components& c, std::string& error);
   // Applies the configuration file again, each change by its scope (docs/configuration.md);
   // returns the status line for systemd.
   std::string reload();
