@@ -1,4 +1,4 @@
-// ugvwatch listen: the alarm client. Receives the UDP/JSON datagrams of CONTRACTS §4, checks each
+// ugvwatch listen: the alarm client. Receives the UDP/JSON datagrams of docs/alarms.md, checks each
 // against the schema, prints one line per datagram (or the JSON itself with --json) and reports on
 // stderr what a receiver must notice: invalid datagrams, lost ones, and senders that restarted.
 #include <cstdio>

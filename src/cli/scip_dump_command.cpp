@@ -1,4 +1,4 @@
-// ugvwatch scip-dump: one JSON line per complete, checksum-valid scan (CONTRACTS §3).
+// ugvwatch scip-dump: one JSON line per complete, checksum-valid scan (docs/formats.md, "scip-dump output").
 #include <optional>
 #include <atomic>
 #include <csignal>

@@ -1,4 +1,4 @@
-// Turns each processed cycle into a detection datagram (CONTRACTS §4) and, on replay, also
+// Turns each processed cycle into a detection datagram (docs/alarms.md) and, on replay, also
 // emits the heartbeat on recorded time, so that a replay's datagram sequence is reproducible.
 // With tracking on, the humans of each cycle go through the tracker first: a human on a confirmed
 // track carries the track's id and velocity; one not (yet) on a confirmed track keeps its cluster

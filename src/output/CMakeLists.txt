@@ -1,7 +1,6 @@
 ugvwatch_add_module(ugvwatch_output
   SOURCES
     alarm_publisher.cpp
-    alarm_rule.cpp
     background_resolver.cpp
     datagram_encoder.cpp
     datagram_parser.cpp

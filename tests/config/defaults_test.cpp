@@ -43,7 +43,7 @@ TEST_CASE("config: default intrinsics give the Firefly MV's 59 degree field of v
   CHECK(c.calibration.cy == c.camera.height / 2.0);
 }
 
-TEST_CASE("config: contract defaults of CONTRACTS section 7", "[config]") {
+TEST_CASE("config: contract defaults of docs/configuration.md", "[config]") {
   const Config c;
   CHECK(c.node.name == "ugv1");
   CHECK(c.laser.address.to_string() == "tcp://192.168.0.10:10940");

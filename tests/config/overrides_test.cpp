@@ -23,7 +23,7 @@ const std::string base =
 
 }  // namespace
 
-TEST_CASE("config: the --set examples of CONTRACTS section 7", "[config]") {
+TEST_CASE("config: the --set examples of docs/configuration.md", "[config]") {
   const auto result = with_overrides(
       base, {"camera.backend=\"none\"", "alarm.destinations=[\"127.0.0.1:5600\"]", "alarm.send_empty=true"});
   INFO(result.error_text());

@@ -1,4 +1,4 @@
-// Messages shaped like the examples of CONTRACTS §4, for the output tests.
+// Messages shaped like the examples of docs/alarms.md, for the output tests.
 #pragma once
 
 #include <cmath>

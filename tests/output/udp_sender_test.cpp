@@ -15,7 +15,6 @@
 #include "output/message_fixtures.hpp"
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/output/alarm_publisher.hpp"
-#include "ugvwatch/output/alarm_rule.hpp"
 #include "ugvwatch/output/datagram_receiver.hpp"
 
 using namespace ugvwatch;
@@ -313,20 +312,4 @@ TEST_CASE("output: detections and heartbeats share one sequence counter", "[outp
     CHECK(json["sent_ns"].get<std::int64_t>() > 1765700000000000000);
   }
   CHECK_FALSE(receiver.receive(100).has_value());
-}
-
-TEST_CASE("output: the alarm is raised by a probable human inside the zone", "[output][alarm]") {
-  const config::AlarmZone zone{0.0, 10.0, -5.0, 5.0};
-  auto inside = testing::human_at(1, 6.0, 2.0);
-  auto outside = testing::human_at(2, 12.0, 0.0);
-  inside.p = 0.5;
-  outside.p = 0.99;
-  const std::vector<HumanReport> both{outside, inside};
-  CHECK(raises_alarm(both, zone, 0.5));  // p equal to the threshold counts (p >= threshold)
-  CHECK_FALSE(raises_alarm(both, zone, 0.51));
-  CHECK_FALSE(raises_alarm(std::vector<HumanReport>{outside}, zone, 0.1));
-  auto on_edge = testing::human_at(3, 10.0, -5.0);
-  on_edge.p = 0.9;
-  CHECK(raises_alarm(std::vector<HumanReport>{on_edge}, zone, 0.5));
-  CHECK_FALSE(raises_alarm({}, zone, 0.0));
 }

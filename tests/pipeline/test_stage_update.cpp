@@ -128,3 +128,46 @@ TEST_CASE("pipeline: two updates given before the thread takes them merge, the l
   REQUIRE_FALSE(cycles[0].clusters.empty());
   for (const auto& c : cycles[0].clusters) CHECK(c.human);  // threshold 0: the second update's
 }
+
+TEST_CASE("pipeline: the alarm is a human inside the zone, its edges included", "[pipeline][alarm]") {
+  // The zone by itself: closed on every side.
+  const config::AlarmZone zone{0.0, 10.0, -5.0, 5.0};
+  CHECK(zone.contains(10.0, -5.0));
+  CHECK(zone.contains(0.0, 5.0));
+  CHECK_FALSE(zone.contains(10.001, 0.0));
+  CHECK_FALSE(zone.contains(5.0, -5.001));
+
+  // In the pipeline: a cycle raises the alarm exactly when one of its humans is in the zone.
+  pipeline::PipelineOptions options;
+  options.timing = pipeline::Timing::replay;
+  // The scene's person stands about (5.5, 8): the zone's edge at y = 8 cuts through the places its
+  // cluster is seen at, scan by scan.
+  options.zone = config::AlarmZone{0.0, 30.0, 0.0, 8.0};
+  Collector sink;
+  pipeline::Pipeline p(options, simulator_detector(), nullptr, sink);
+  p.start();
+  sim::SceneSimulator scene(sim::ScenarioKind::gym_static, 5);
+  for (std::uint64_t k = 0; k < 40; ++k) {
+    auto s = scene.scan_at(static_cast<std::int64_t>(k) * 25'000'000).scan;
+    s.seq = k;
+    s.host_ns = 1'000'000'000 + static_cast<std::int64_t>(k) * 25'000'000;
+    s.received_ns = s.host_ns + 25'000'000;
+    p.offer_scan(s);
+  }
+  p.end_of_input();
+  p.wait_until_idle();
+  p.stop();
+  std::size_t alarms = 0, humans_outside = 0;
+  for (const auto& cycle : sink.cycles()) {
+    bool expected = false;
+    for (const auto& c : cycle.clusters) {
+      CHECK(c.in_zone == options.zone.contains(c.x, c.y));
+      expected = expected || (c.human && c.in_zone);
+      if (c.human && !c.in_zone) ++humans_outside;
+    }
+    CHECK(cycle.alarm == expected);
+    alarms += cycle.alarm ? 1 : 0;
+  }
+  CHECK(alarms > 0);
+  CHECK(humans_outside > 0);  // humans outside the zone raise nothing
+}

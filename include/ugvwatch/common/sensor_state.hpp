@@ -1,4 +1,4 @@
-// The health of one sensor as reported in the heartbeat (CONTRACTS §4).
+// The health of one sensor as reported in the heartbeat (docs/alarms.md).
 #pragma once
 
 #include <string_view>

@@ -25,7 +25,7 @@ struct LaserSettings {
   bool intensities = false;  // ME (ranges + intensities) instead of MD (ranges only)
   int connect_timeout_ms = 2000;
   int reply_timeout_ms = 1000;  // per handshake command
-  int stale_timeout_ms = 500;   // no complete scan for this long: laser "stale" (CONTRACTS 4)
+  int stale_timeout_ms = 500;   // no complete scan for this long: laser "stale" (docs/alarms.md)
   int stall_timeout_ms = 2000;  // no complete scan for this long: reconnect (after "stale")
   int reconnect_backoff_min_ms = 100;
   int reconnect_backoff_max_ms = 5000;

@@ -1,4 +1,4 @@
-// The two alarm datagrams of CONTRACTS §4 as values: what the pipeline hands to the encoder and
+// The two alarm datagrams of docs/alarms.md as values: what the pipeline hands to the encoder and
 // what the parser gives back to a client. Units and frames are those of the contract (metres and
 // degrees in the laser frame, REP-103: x forward, y left, bearing positive to the left).
 #pragma once

@@ -1,4 +1,4 @@
-// Alarm messages as the UTF-8 JSON text of CONTRACTS §4: the contract's field names in its order,
+// Alarm messages as the UTF-8 JSON text of docs/alarms.md: the contract's field names in its order,
 // fixed decimals (x, y, range, vx, vy: 2; bearing_deg: 1; probabilities: 3), at most 1400 bytes.
 // Humans are written nearest first; those that do not fit are left out and `"truncated":true` is
 // added. One encoder reuses its buffers, so after the first datagrams it no longer allocates.

@@ -1,4 +1,4 @@
-// For clients: one received datagram checked against the schema of CONTRACTS §4 and turned into a
+// For clients: one received datagram checked against the schema of docs/alarms.md and turned into a
 // typed message. Unknown fields are ignored (a newer sender may add some), `v` must be 1, and any
 // other departure from the schema is an error that names the field, e.g. "humans[2].p: not a
 // number". Arbitrary bytes are safe to pass: nothing here crashes or throws.
