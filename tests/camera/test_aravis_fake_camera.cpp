@@ -11,35 +11,18 @@
 
 #include "aravis/gvcp_probe.hpp"
 #include "camera/child_process.hpp"
+#include "camera/fake_gige_camera.hpp"
 #include "camera/frame_log.hpp"
 #include "camera/wait_for.hpp"
 #include "ugvwatch/camera/camera.hpp"
 
 using namespace ugvwatch;
 using namespace std::chrono_literals;
+using test::fake_camera_usable;
+using test::gvcp_answers;
+using test::kFakeCamera;
 
 namespace {
-
-constexpr const char* kFakeCamera = "arv-fake-gv-camera-0.8";
-
-bool on_path(const std::string& program) {
-  const char* path = std::getenv("PATH");
-  std::string dirs = path != nullptr ? path : "/usr/bin:/bin";
-  std::size_t start = 0;
-  while (start <= dirs.size()) {
-    const auto end = std::min(dirs.find(':', start), dirs.size());
-    std::error_code ec;
-    if (std::filesystem::exists(std::filesystem::path(dirs.substr(start, end - start)) / program, ec))
-      return true;
-    start = end + 1;
-  }
-  return false;
-}
-
-bool gvcp_answers() {
-  std::atomic<bool> never{false};
-  return !camera::probe_gvcp("127.0.0.1", 300ms, never).has_value();
-}
 
 // Frames in order: seq and both stamps strictly increasing, exposure before arrival.
 void check_ordered(const std::vector<Frame>& frames) {
@@ -59,16 +42,7 @@ void check_ordered(const std::vector<Frame>& frames) {
 
 TEST_CASE("camera: aravis streams from the fake GigE camera, notices it die and recovers",
           "[camera][aravis]") {
-  if (!on_path(kFakeCamera)) {
-    WARN("skipped: " << kFakeCamera << " is not installed (Debian package aravis-tools)");
-    return;
-  }
-  if (gvcp_answers()) {
-    WARN(
-        "skipped: a GigE Vision device already answers on 127.0.0.1:3956; this test needs the address to "
-        "itself");
-    return;
-  }
+  if (!fake_camera_usable()) return;
   const std::vector<std::string> command{kFakeCamera, "-i", "127.0.0.1"};
   auto fake = std::make_unique<test::ChildProcess>(command);
   REQUIRE(fake->started());
@@ -122,14 +96,7 @@ TEST_CASE("camera: aravis streams from the fake GigE camera, notices it die and 
 
 TEST_CASE("camera: a frame callback that throws leaves the aravis driver down with the reason and it streams again",
           "[camera][aravis][fault]") {
-  if (!on_path(kFakeCamera)) {
-    WARN("skipped: " << kFakeCamera << " is not installed (Debian package aravis-tools)");
-    return;
-  }
-  if (gvcp_answers()) {
-    WARN("skipped: a GigE Vision device already answers on 127.0.0.1:3956; this test needs the address to itself");
-    return;
-  }
+  if (!fake_camera_usable()) return;
   test::ChildProcess fake({kFakeCamera, "-i", "127.0.0.1"});
   REQUIRE(fake.started());
   REQUIRE(test::wait_for([] { return gvcp_answers(); }, 10s));

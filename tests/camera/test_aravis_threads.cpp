@@ -11,46 +11,17 @@
 #include "aravis/aravis_backend.hpp"
 #include "aravis/gvcp_probe.hpp"
 #include "camera/child_process.hpp"
+#include "camera/fake_gige_camera.hpp"
 #include "camera/wait_for.hpp"
 #include "common/thread_count.hpp"
 
 using namespace ugvwatch;
 using namespace std::chrono_literals;
+using test::fake_camera_usable;
+using test::gvcp_answers;
+using test::kFakeCamera;
 
 namespace {
-
-constexpr const char* kFakeCamera = "arv-fake-gv-camera-0.8";
-
-bool on_path(const std::string& program) {
-  const char* path = std::getenv("PATH");
-  std::string dirs = path != nullptr ? path : "/usr/bin:/bin";
-  std::size_t start = 0;
-  while (start <= dirs.size()) {
-    const auto end = std::min(dirs.find(':', start), dirs.size());
-    std::error_code ec;
-    if (std::filesystem::exists(std::filesystem::path(dirs.substr(start, end - start)) / program, ec))
-      return true;
-    start = end + 1;
-  }
-  return false;
-}
-
-bool gvcp_answers() {
-  std::atomic<bool> never{false};
-  return !camera::probe_gvcp("127.0.0.1", 300ms, never).has_value();
-}
-
-bool fake_camera_usable() {
-  if (!on_path(kFakeCamera)) {
-    WARN("skipped: " << kFakeCamera << " is not installed (Debian package aravis-tools)");
-    return false;
-  }
-  if (gvcp_answers()) {
-    WARN("skipped: a GigE Vision device already answers on 127.0.0.1:3956; this test needs the address to itself");
-    return false;
-  }
-  return true;
-}
 
 // No exposure_us: automatic exposure, so the driver follows the exposure the camera reports.
 config::CameraSettings fake_camera_settings() {

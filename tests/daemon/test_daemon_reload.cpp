@@ -85,24 +85,39 @@ struct Rig {
   Rig() { sensor.start(); }
 };
 
+// ugvwatchd on the test's configuration file, streaming from the rig's sensor.
+struct RunningDaemon {
+  Rig rig;
+  testing::ConfigFile file{config_text(rig.sensor.port(), rig.alarms.port())};
+  testing::ChildProcess daemon{{UGVWATCH_DAEMON_PATH, "--config", file.path.string()}};
+
+  // Whether it came up and streams.
+  bool streaming() { return daemon.started() && daemon.wait_for_stderr("streaming steps", 10s); }
+  // The file rewritten with `extra`, then SIGHUP.
+  void reload(const Sections& extra) {
+    file.write(config_text(rig.sensor.port(), rig.alarms.port(), extra));
+    ::kill(daemon.pid(), SIGHUP);
+  }
+  int stop() {
+    ::kill(daemon.pid(), SIGTERM);
+    return daemon.finish(5s);
+  }
+};
+
 }  // namespace
 
 TEST_CASE("reload: a live setting changes between two cycles, over the same laser connection",
           "[daemon][process][reload]") {
-  Rig rig;
-  testing::ConfigFile file(config_text(rig.sensor.port(), rig.alarms.port()));
-  testing::ChildProcess daemon({UGVWATCH_DAEMON_PATH, "--config", file.path.string()});
-  REQUIRE(daemon.started());
-  REQUIRE(daemon.wait_for_stderr("streaming steps", 10s));
-  const auto before = detections(rig.alarms.collect(1000ms));
+  RunningDaemon d;
+  REQUIRE(d.streaming());
+  const auto before = detections(d.rig.alarms.collect(1000ms));
   REQUIRE(before.size() > 20);
 
   // Only fusion.threshold: nothing is rebuilt, nothing reconnects, not a cycle is lost.
-  file.write(config_text(rig.sensor.port(), rig.alarms.port(), {{"fusion", {"threshold = 0.7"}}}));
-  ::kill(daemon.pid(), SIGHUP);
-  const auto across = rig.alarms.collect(1500ms);
-  REQUIRE(daemon.wait_for_stderr("setting(s) applied", 5s));
-  CHECK(daemon.err().find("reload: fusion.threshold 0.5 -> 0.7 (live)") != std::string::npos);
+  d.reload({{"fusion", {"threshold = 0.7"}}});
+  const auto across = d.rig.alarms.collect(1500ms);
+  REQUIRE(d.daemon.wait_for_stderr("setting(s) applied", 5s));
+  CHECK(d.daemon.err().find("reload: fusion.threshold 0.5 -> 0.7 (live)") != std::string::npos);
   const auto stream = detections(across);
   REQUIRE(stream.size() > 40);
   // Every datagram of the node, in order and none missing (detections and heartbeats share seq).
@@ -112,50 +127,43 @@ TEST_CASE("reload: a live setting changes between two cycles, over the same lase
   CHECK(longest_pause_ns(stream) < 100'000'000);
 
   // laser_model.threshold judges the laser-only clusters from the next cycle on.
-  const auto below = std::count_if(before.begin(), before.end(), [](const output::DetectionMessage& d) {
-    return std::any_of(d.humans.begin(), d.humans.end(), [](const auto& h) { return h.p < 0.9; });
+  const auto below = std::count_if(before.begin(), before.end(), [](const output::DetectionMessage& m) {
+    return std::any_of(m.humans.begin(), m.humans.end(), [](const auto& h) { return h.p < 0.9; });
   });
   REQUIRE(below > 0);
-  file.write(config_text(rig.sensor.port(), rig.alarms.port(),
-                         {{"fusion", {"threshold = 0.7"}}, {"laser_model", {"threshold = 0.9"}}}));
-  ::kill(daemon.pid(), SIGHUP);
-  REQUIRE(daemon.wait_for_stderr("reload: laser_model.threshold", 5s));
-  rig.alarms.collect(200ms);
-  const auto after = detections(rig.alarms.collect(1000ms));
+  d.reload({{"fusion", {"threshold = 0.7"}}, {"laser_model", {"threshold = 0.9"}}});
+  REQUIRE(d.daemon.wait_for_stderr("reload: laser_model.threshold", 5s));
+  d.rig.alarms.collect(200ms);
+  const auto after = detections(d.rig.alarms.collect(1000ms));
   REQUIRE(after.size() > 20);
-  for (const auto& d : after) {
-    for (const auto& h : d.humans) CHECK(h.p >= 0.9);
+  for (const auto& m : after) {
+    for (const auto& h : m.humans) CHECK(h.p >= 0.9);
   }
 
-  CHECK(occurrences(daemon.err(), "starting handshake") == 1);
-  CHECK(rig.sensor.counters().connections == 1);
-  ::kill(daemon.pid(), SIGTERM);
-  CHECK(daemon.finish(5s) == 0);
+  CHECK(occurrences(d.daemon.err(), "starting handshake") == 1);
+  CHECK(d.rig.sensor.counters().connections == 1);
+  CHECK(d.stop() == 0);
 }
 
 TEST_CASE("reload: a new laser address reconnects the laser alone; new destinations go on numbering",
           "[daemon][process][reload]") {
-  Rig rig;
+  RunningDaemon d;
   sim::SimulatedSensor other({}, std::make_unique<sim::SceneScanSource>(sim::ScenarioKind::gym_static, 3));
   other.start();
   testing::UdpCollector moved;
-  testing::ConfigFile file(config_text(rig.sensor.port(), rig.alarms.port()));
-  testing::ChildProcess daemon({UGVWATCH_DAEMON_PATH, "--config", file.path.string()});
-  REQUIRE(daemon.started());
-  REQUIRE(daemon.wait_for_stderr("streaming steps", 10s));
-  const auto head = rig.alarms.collect(500ms);
+  REQUIRE(d.streaming());
+  const auto head = d.rig.alarms.collect(500ms);
   REQUIRE(detections(head).size() > 10);
 
   const auto other_address = "127.0.0.1:" + std::to_string(other.port());
-  file.write(config_text(other.port(), moved.port()));
-  ::kill(daemon.pid(), SIGHUP);
-  REQUIRE(daemon.wait_for_stderr("setting(s) applied", 5s));
-  const auto tail = rig.alarms.collect(300ms);  // what was sent before the new socket took over
-  REQUIRE(daemon.wait_for_stderr("laser " + other_address + ": streaming steps", 10s));
+  d.file.write(config_text(other.port(), moved.port()));
+  ::kill(d.daemon.pid(), SIGHUP);
+  REQUIRE(d.daemon.wait_for_stderr("setting(s) applied", 5s));
+  const auto tail = d.rig.alarms.collect(300ms);  // what was sent before the new socket took over
+  REQUIRE(d.daemon.wait_for_stderr("laser " + other_address + ": streaming steps", 10s));
   const auto at_new = moved.collect(1000ms);
-  const auto stream = detections(at_new);
-  REQUIRE(stream.size() > 20);
-  CHECK(detections(rig.alarms.collect(300ms)).empty());
+  REQUIRE(detections(at_new).size() > 20);
+  CHECK(detections(d.rig.alarms.collect(300ms)).empty());
   // The numbering goes on where it was: the process did not restart.
   std::uint64_t last_old = 0;
   for (const auto* part : {&head, &tail}) {
@@ -164,87 +172,66 @@ TEST_CASE("reload: a new laser address reconnects the laser alone; new destinati
   CHECK(seq_of(at_new.front()) > last_old);
 
   // The first sensor has no client any more; the second has the one.
-  const auto sent = rig.sensor.counters().scans_sent;
+  const auto sent = d.rig.sensor.counters().scans_sent;
   std::this_thread::sleep_for(300ms);
-  CHECK(rig.sensor.counters().scans_sent == sent);
+  CHECK(d.rig.sensor.counters().scans_sent == sent);
   CHECK(other.counters().connections == 1);
-  CHECK(occurrences(daemon.err(), "starting handshake") == 2);
-  ::kill(daemon.pid(), SIGTERM);
-  CHECK(daemon.finish(5s) == 0);
+  CHECK(occurrences(d.daemon.err(), "starting handshake") == 2);
+  CHECK(d.stop() == 0);
 }
 
 TEST_CASE("reload: a change that cannot be built changes nothing, and the daemon goes on as it was",
           "[daemon][process][reload][fault]") {
-  Rig rig;
-  testing::ConfigFile file(config_text(rig.sensor.port(), rig.alarms.port()));
-  testing::ChildProcess daemon({UGVWATCH_DAEMON_PATH, "--config", file.path.string()});
-  REQUIRE(daemon.started());
-  REQUIRE(daemon.wait_for_stderr("streaming steps", 10s));
-  rig.alarms.collect(500ms);
+  RunningDaemon d;
+  REQUIRE(d.streaming());
+  d.rig.alarms.collect(500ms);
 
   // A valid file whose model does not exist, with a live change beside it: none of it is applied.
   const auto missing = (fs::temp_directory_path() / "ugvwatch-no-such-model.txt").string();
-  file.write(config_text(rig.sensor.port(), rig.alarms.port(),
-                         {{"fusion", {"rule = \"max\""}}, {"laser_model", {"path = \"" + missing + "\""}}}));
-  ::kill(daemon.pid(), SIGHUP);
-  REQUIRE(daemon.wait_for_stderr("reload failed", 5s));
-  CHECK(daemon.err().find(missing) != std::string::npos);
-  rig.alarms.collect(200ms);
-  const auto after = rig.alarms.collect(1500ms);
+  d.reload({{"fusion", {"rule = \"max\""}}, {"laser_model", {"path = \"" + missing + "\""}}});
+  REQUIRE(d.daemon.wait_for_stderr("reload failed", 5s));
+  CHECK(d.daemon.err().find(missing) != std::string::npos);
+  d.rig.alarms.collect(200ms);
+  const auto after = d.rig.alarms.collect(1500ms);
   const auto stream = detections(after);
   REQUIRE(stream.size() > 40);
-  for (const auto& d : stream) CHECK(d.fusion == "mean");
+  for (const auto& m : stream) CHECK(m.fusion == "mean");
   const auto beats = heartbeats(after);
   REQUIRE_FALSE(beats.empty());
   REQUIRE(beats.back().laser_model);
   CHECK(fs::equivalent(*beats.back().laser_model, testing::simulator_laser_model()));
   CHECK(beats.back().laser == SensorState::ok);
-  CHECK(occurrences(daemon.err(), "starting handshake") == 1);
-  ::kill(daemon.pid(), SIGTERM);
-  CHECK(daemon.finish(5s) == 0);
+  CHECK(occurrences(d.daemon.err(), "starting handshake") == 1);
+  CHECK(d.stop() == 0);
 }
 
 TEST_CASE("reload: node.log_level applies at once; pipeline settings wait for a restart",
           "[daemon][process][reload]") {
-  Rig rig;
-  testing::ConfigFile file(config_text(rig.sensor.port(), rig.alarms.port()));
-  testing::ChildProcess daemon({UGVWATCH_DAEMON_PATH, "--config", file.path.string()});
-  REQUIRE(daemon.started());
-  REQUIRE(daemon.wait_for_stderr("streaming steps", 10s));
-
-  file.write(config_text(rig.sensor.port(), rig.alarms.port(), {{"node", {"log_level = \"warning\""}}}));
-  ::kill(daemon.pid(), SIGHUP);
-  REQUIRE(daemon.wait_for_stderr("reload: node.log_level", 5s));
-  // At warn, the next reload's info lines are gone and its warning is there.
-  file.write(config_text(rig.sensor.port(), rig.alarms.port(),
-                         {{"node", {"log_level = \"warning\""}}, {"pipeline", {"scan_queue = 32"}}}));
-  ::kill(daemon.pid(), SIGHUP);
-  REQUIRE(daemon.wait_for_stderr("pipeline.scan_queue cannot change while ugvwatchd runs", 5s));
-  CHECK(daemon.err().find("reload: pipeline.scan_queue 64 -> 32") == std::string::npos);
-  CHECK(detections(rig.alarms.collect(500ms)).size() > 10);
-  CHECK(occurrences(daemon.err(), "starting handshake") == 1);
-  ::kill(daemon.pid(), SIGTERM);
-  CHECK(daemon.finish(5s) == 0);
+  RunningDaemon d;
+  REQUIRE(d.streaming());
+  d.reload({{"node", {"log_level = \"warning\""}}});
+  REQUIRE(d.daemon.wait_for_stderr("reload: node.log_level", 5s));
+  // At warning, the next reload's info lines are gone and its warning is there.
+  d.reload({{"node", {"log_level = \"warning\""}}, {"pipeline", {"scan_queue = 32"}}});
+  REQUIRE(d.daemon.wait_for_stderr("pipeline.scan_queue cannot change while ugvwatchd runs", 5s));
+  CHECK(d.daemon.err().find("reload: pipeline.scan_queue 64 -> 32") == std::string::npos);
+  CHECK(detections(d.rig.alarms.collect(500ms)).size() > 10);
+  CHECK(occurrences(d.daemon.err(), "starting handshake") == 1);
+  CHECK(d.stop() == 0);
 }
 
 TEST_CASE("reload: a recording started by SIGHUP holds the laser's conversation from its handshake",
           "[daemon][process][reload]") {
-  Rig rig;
   const auto dir = fs::temp_directory_path() / ("ugvwatch-reload-rec-" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  testing::ConfigFile file(config_text(rig.sensor.port(), rig.alarms.port()));
-  testing::ChildProcess daemon({UGVWATCH_DAEMON_PATH, "--config", file.path.string()});
-  REQUIRE(daemon.started());
-  REQUIRE(daemon.wait_for_stderr("streaming steps", 10s));
+  RunningDaemon d;
+  REQUIRE(d.streaming());
+  d.reload({{"record", {"directory = \"" + dir.string() + "\""}}});
+  REQUIRE(d.daemon.wait_for_stderr("setting(s) applied", 5s));
+  CHECK(detections(d.rig.alarms.collect(1500ms)).size() > 20);
+  REQUIRE(d.stop() == 0);
 
-  file.write(config_text(rig.sensor.port(), rig.alarms.port(), {{"record", {"directory = \"" + dir.string() + "\""}}}));
-  ::kill(daemon.pid(), SIGHUP);
-  REQUIRE(daemon.wait_for_stderr("setting(s) applied", 5s));
-  CHECK(detections(rig.alarms.collect(1500ms)).size() > 20);
-  ::kill(daemon.pid(), SIGTERM);
-  REQUIRE(daemon.finish(5s) == 0);
-
-  CHECK(rig.sensor.counters().connections == 2);
+  CHECK(d.rig.sensor.counters().connections == 2);
   auto replay = replay::LaserReplay::open(dir.string());
   REQUIRE(replay);
   std::size_t scans = 0;

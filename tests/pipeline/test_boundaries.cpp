@@ -9,6 +9,7 @@
 
 #include "ugvwatch/laser/model_io.hpp"
 #include "ugvwatch/pipeline/pipeline.hpp"
+#include "scene_scans.hpp"
 #include "ugvwatch/sim/scene_simulator.hpp"
 
 using namespace ugvwatch;
@@ -75,14 +76,7 @@ TEST_CASE("pipeline: a camera stage or a sink that throws costs that cycle's vis
     }
     p.set_camera_live(false);
   });
-  for (std::uint64_t k = 0; k < kScans; ++k) {
-    const auto t = 1'000'000'000 + static_cast<std::int64_t>(k) * kPeriod;
-    auto s = scene.scan_at(static_cast<std::int64_t>(k) * kPeriod).scan;
-    s.seq = k;
-    s.host_ns = t;
-    s.received_ns = t + kPeriod;
-    p.offer_scan(s);
-  }
+  for (std::uint64_t k = 0; k < kScans; ++k) p.offer_scan(test::scene_scan(scene, k));
   frames.join();
   p.end_of_input();
   p.wait_until_idle();

@@ -7,6 +7,7 @@
 
 #include "ugvwatch/laser/model_io.hpp"
 #include "ugvwatch/pipeline/pipeline.hpp"
+#include "scene_scans.hpp"
 #include "ugvwatch/sim/scene_simulator.hpp"
 
 using namespace ugvwatch;
@@ -50,15 +51,9 @@ TEST_CASE("pipeline: an update given while scans flow applies between two cycles
   p.start();
   sim::SceneSimulator scene(sim::ScenarioKind::gym_static, 5);
   constexpr std::uint64_t kScans = 120;
-  constexpr std::int64_t kPeriod = 25'000'000;
   std::size_t applied_at = 0;
   for (std::uint64_t k = 0; k < kScans; ++k) {
-    const auto t = 1'000'000'000 + static_cast<std::int64_t>(k) * kPeriod;
-    auto s = scene.scan_at(static_cast<std::int64_t>(k) * kPeriod).scan;
-    s.seq = k;
-    s.host_ns = t;
-    s.received_ns = t + kPeriod;
-    p.offer_scan(s);
+    p.offer_scan(test::scene_scan(scene, k));
     if (k == kScans / 2) {
       // Given once cycles are under way, so that there is a before and an after.
       for (int i = 0; i < 5000 && sink.count() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -114,11 +109,7 @@ TEST_CASE("pipeline: two updates given before the thread takes them merge, the l
   CHECK(p.update_pending());
   p.start();
   sim::SceneSimulator scene(sim::ScenarioKind::gym_static, 5);
-  auto s = scene.scan_at(0).scan;
-  s.seq = 0;
-  s.host_ns = 1'000'000'000;
-  s.received_ns = s.host_ns + 25'000'000;
-  p.offer_scan(s);
+  p.offer_scan(test::scene_scan(scene, 0));
   p.end_of_input();
   p.wait_until_idle();
   p.stop();
@@ -147,13 +138,7 @@ TEST_CASE("pipeline: the alarm is a human inside the zone, its edges included", 
   pipeline::Pipeline p(options, simulator_detector(), nullptr, sink);
   p.start();
   sim::SceneSimulator scene(sim::ScenarioKind::gym_static, 5);
-  for (std::uint64_t k = 0; k < 40; ++k) {
-    auto s = scene.scan_at(static_cast<std::int64_t>(k) * 25'000'000).scan;
-    s.seq = k;
-    s.host_ns = 1'000'000'000 + static_cast<std::int64_t>(k) * 25'000'000;
-    s.received_ns = s.host_ns + 25'000'000;
-    p.offer_scan(s);
-  }
+  for (std::uint64_t k = 0; k < 40; ++k) p.offer_scan(test::scene_scan(scene, k));
   p.end_of_input();
   p.wait_until_idle();
   p.stop();
