@@ -275,17 +275,10 @@ int run_with_real(const Options& o, const ev::LaserTrainingPlan& plan) {
     if (!o.report.empty()) {
       // The operating point and what it gave on the held-out blocks, for tools/evaluate to write
       // next to laser_model.threshold in the shipped configuration.
-      std::size_t legs = 0, found = 0, scans = 0, falses = 0;
-      for (const auto& b : result.outer) {
-        legs += b.scores.leg_best.size();
-        scans += b.scores.empty_scans;
-        found += static_cast<std::size_t>(std::lround(b.found() * static_cast<double>(b.scores.leg_best.size())));
-        falses += static_cast<std::size_t>(std::lround(b.false_per_scan() * static_cast<double>(b.scores.empty_scans)));
-      }
+      const auto all = ev::held_out_totals(result);
       write_text(std::filesystem::path(o.report) / "operating_point.txt",
                  fmt::format("threshold={:.3f}\nfound={:.3f}\nlegs={}\nfalse_per_scan={:.3f}\nempty_scans={}\nrecipe={}\n",
-                             result.threshold, legs ? static_cast<double>(found) / static_cast<double>(legs) : 0.0,
-                             legs, scans ? static_cast<double>(falses) / static_cast<double>(scans) : 0.0, scans,
+                             result.threshold, all.found_share(), all.legs, all.false_per_scan(), all.empty_scans,
                              result.chosen.name()));
     }
   } else {

@@ -184,16 +184,24 @@ void ScanLevelScores::append(const ScanLevelScores& other) {
   people_scans += other.people_scans;
 }
 
+std::size_t ScanLevelScores::legs_found(double threshold) const {
+  return static_cast<std::size_t>(
+      std::count_if(leg_best.begin(), leg_best.end(), [&](double p) { return p >= threshold; }));
+}
+
+std::size_t ScanLevelScores::false_humans(double threshold) const {
+  return static_cast<std::size_t>(
+      std::count_if(empty_p.begin(), empty_p.end(), [&](double p) { return p >= threshold; }));
+}
+
 double ScanLevelScores::found(double threshold) const {
   if (leg_best.empty()) return 0.0;
-  const auto n = std::count_if(leg_best.begin(), leg_best.end(), [&](double p) { return p >= threshold; });
-  return static_cast<double>(n) / static_cast<double>(leg_best.size());
+  return static_cast<double>(legs_found(threshold)) / static_cast<double>(leg_best.size());
 }
 
 double ScanLevelScores::false_per_scan(double threshold) const {
   if (empty_scans == 0) return 0.0;
-  const auto n = std::count_if(empty_p.begin(), empty_p.end(), [&](double p) { return p >= threshold; });
-  return static_cast<double>(n) / static_cast<double>(empty_scans);
+  return static_cast<double>(false_humans(threshold)) / static_cast<double>(empty_scans);
 }
 
 double ScanLevelScores::threshold_for_false_rate(double target) const {

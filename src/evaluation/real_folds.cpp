@@ -88,6 +88,19 @@ laser::Model train_recipe(const LaserDataset& simulated, const LaserDataset& rea
   return laser::train_model(data.features(set), data.labels(), params);
 }
 
+HeldOutTotals held_out_totals(const RealFoldsResult& result) {
+  HeldOutTotals t;
+  for (const auto& b : result.outer) {
+    t.legs += b.scores.leg_best.size();
+    t.empty_scans += b.scores.empty_scans;
+    t.found += b.scores.legs_found(b.threshold);
+    t.false_humans += b.scores.false_humans(b.threshold);
+    t.paper_found += b.paper_scores.legs_found(b.paper_threshold);
+    t.paper_false_humans += b.paper_scores.false_humans(b.paper_threshold);
+  }
+  return t;
+}
+
 ScanLevelScores RealFoldsResult::pooled() const {
   ScanLevelScores out;
   for (const auto& b : outer) out.append(b.scores);

@@ -9,15 +9,12 @@ namespace ugvwatch::evaluation {
 namespace {
 
 std::string count_of(const ScanLevelScores& s, double threshold) {
-  const auto found =
-      static_cast<std::size_t>(s.found(threshold) * static_cast<double>(s.leg_best.size()) + 0.5);
-  return fmt::format("{:.3f} ({}/{})", s.found(threshold), found, s.leg_best.size());
+  return fmt::format("{:.3f} ({}/{})", s.found(threshold), s.legs_found(threshold), s.leg_best.size());
 }
 
 std::string false_of(const ScanLevelScores& s, double threshold) {
-  const auto n =
-      static_cast<std::size_t>(s.false_per_scan(threshold) * static_cast<double>(s.empty_scans) + 0.5);
-  return fmt::format("{:.3f} ({} in {} scans)", s.false_per_scan(threshold), n, s.empty_scans);
+  return fmt::format("{:.3f} ({} in {} scans)", s.false_per_scan(threshold), s.false_humans(threshold),
+                     s.empty_scans);
 }
 
 }  // namespace
@@ -41,20 +38,12 @@ Table real_folds_table(const RealFoldsResult& result, double target) {
                       false_of(b.paper_scores, b.paper_threshold)});
   }
   // Overall: every block scored by the model that did not see it, at its own fold's threshold.
-  std::size_t legs = 0, found = 0, scans = 0, falses = 0, paper_found = 0, paper_false = 0;
-  for (const auto& b : result.outer) {
-    legs += b.scores.leg_best.size();
-    scans += b.scores.empty_scans;
-    const auto n = static_cast<double>(b.scores.leg_best.size());
-    const auto e = static_cast<double>(b.scores.empty_scans);
-    found += static_cast<std::size_t>(b.found() * n + 0.5);
-    falses += static_cast<std::size_t>(b.false_per_scan() * e + 0.5);
-    paper_found += static_cast<std::size_t>(b.paper_scores.found(b.paper_threshold) * n + 0.5);
-    paper_false += static_cast<std::size_t>(b.paper_scores.false_per_scan(b.paper_threshold) * e + 0.5);
-  }
+  const auto all = held_out_totals(result);
   const auto ratio = [](std::size_t a, std::size_t b) {
     return b ? static_cast<double>(a) / static_cast<double>(b) : 0.0;
   };
+  const auto legs = all.legs, found = all.found, scans = all.empty_scans, falses = all.false_humans,
+             paper_found = all.paper_found, paper_false = all.paper_false_humans;
   t.rows.push_back({"all", "", "", fmt::format("{:.3f} ({}/{})", ratio(found, legs), found, legs),
                     fmt::format("{:.3f} ({} in {} scans)", ratio(falses, scans), falses, scans), "",
                     fmt::format("{:.3f} ({}/{})", ratio(paper_found, legs), paper_found, legs),

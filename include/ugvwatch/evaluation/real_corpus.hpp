@@ -104,8 +104,10 @@ struct ScanLevelScores {
   std::size_t people_scans = 0;
 
   void append(const ScanLevelScores& other);
-  [[nodiscard]] double found(double threshold) const;           // share of legs found
-  [[nodiscard]] double false_per_scan(double threshold) const;  // humans per empty-room scan
+  [[nodiscard]] std::size_t legs_found(double threshold) const;    // legs with a cluster at p >= threshold
+  [[nodiscard]] std::size_t false_humans(double threshold) const;  // empty-room clusters at p >= threshold
+  [[nodiscard]] double found(double threshold) const;              // share of legs found
+  [[nodiscard]] double false_per_scan(double threshold) const;     // humans per empty-room scan
   // The lowest threshold (of the scores seen) at which false_per_scan <= target; 1 if none.
   [[nodiscard]] double threshold_for_false_rate(double target) const;
   // Miss rate (1 - found) against false humans per scan (in DetPoint::false_positive_rate) at every

@@ -76,6 +76,18 @@ struct RealFoldsResult {
   [[nodiscard]] ScanLevelScores pooled_paper() const;  // the same, paper recipe
 };
 
+// Every block scored by the model that did not see it, each at its own fold's threshold, summed;
+// and the paper recipe's the same way.
+struct HeldOutTotals {
+  std::size_t legs = 0, found = 0, empty_scans = 0, false_humans = 0;
+  std::size_t paper_found = 0, paper_false_humans = 0;
+  [[nodiscard]] double found_share() const { return legs ? static_cast<double>(found) / static_cast<double>(legs) : 0.0; }
+  [[nodiscard]] double false_per_scan() const {
+    return empty_scans ? static_cast<double>(false_humans) / static_cast<double>(empty_scans) : 0.0;
+  }
+};
+[[nodiscard]] HeldOutTotals held_out_totals(const RealFoldsResult& result);
+
 // Throws std::invalid_argument for a plan without data or recipes, or a corpus of fewer than 3 blocks.
 [[nodiscard]] RealFoldsResult run_real_folds(const RealFoldsPlan& plan, const ProgressFn& progress = {});
 
