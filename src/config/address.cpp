@@ -117,18 +117,40 @@ std::string HostPort::to_string() const {
 
 Result<LaserAddress> parse_laser_address(std::string_view text) {
   constexpr std::string_view scheme = "tcp://";
+  constexpr std::string_view serial_scheme = "serial://";
   constexpr std::string_view expected = "tcp://HOST:PORT";
+  constexpr std::string_view either = "tcp://HOST:PORT or serial:///dev/DEVICE";
+  if (text.starts_with(serial_scheme)) {
+    const auto path = text.substr(serial_scheme.size());
+    if (path.empty())
+      return std::vector{problem(quoted(text) + " has no device path (expected serial:///dev/DEVICE)")};
+    if (!path.starts_with('/'))
+      return std::vector{problem(quoted(text) + ": the device path must be absolute, e.g. serial:///dev/ttyACM0")};
+    if (path.back() == '/')
+      return std::vector{problem(quoted(text) + ": the device path names a directory, not a device")};
+    for (const char c : path)
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+        return std::vector{problem(quoted(text) + ": the device path has a control character")};
+    LaserAddress address;
+    address.transport = LaserTransport::serial;
+    address.device = std::string(path);
+    return address;
+  }
   if (!text.starts_with(scheme)) {
     const auto separator = text.find("://");
     if (separator != std::string_view::npos)
       return std::vector{problem(quoted(text) + ": unsupported scheme " + quoted(text.substr(0, separator)) +
-                                 " (expected " + std::string(expected) + ")")};
-    return std::vector{
-        problem(quoted(text) + " does not start with \"tcp://\" (expected " + std::string(expected) + ")")};
+                                 " (expected " + std::string(either) + ")")};
+    if (text.starts_with("/dev/"))
+      return std::vector{problem(quoted(text) + ": a serial device is written serial://" + std::string(text))};
+    return std::vector{problem(quoted(text) + " does not start with \"tcp://\" or \"serial://\" (expected " +
+                               std::string(either) + ")")};
   }
   auto endpoint = parse_host_port(text, text.substr(scheme.size()), expected);
   if (!endpoint) return endpoint.errors();
-  return LaserAddress{std::move(endpoint).value()};
+  LaserAddress address;
+  address.endpoint = std::move(endpoint).value();
+  return address;
 }
 
 Result<UdpDestination> parse_udp_destination(std::string_view text) {

@@ -362,7 +362,7 @@ Codec<LaserAddress> laser_address() {
   return {[](const toml::node& node, LaserAddress& out, const Reporter& report) {
             const auto* s = node.as_string();
             if (s == nullptr) {
-              report(node, "expected a string \"tcp://HOST:PORT\", got " + describe(node));
+              report(node, "expected a string \"tcp://HOST:PORT\" or \"serial:///dev/DEVICE\", got " + describe(node));
               return false;
             }
             auto parsed = parse_laser_address(s->get());
@@ -374,6 +374,25 @@ Codec<LaserAddress> laser_address() {
             return true;
           },
           [](const LaserAddress& value) { return toml_string(value.to_string()); }};
+}
+
+// A serial line speed the kernel's termios can set (the RS-232 URG models' rates among them).
+Codec<int> baud_rate() {
+  return {[](const toml::node& node, int& out, const Reporter& report) {
+            int value = 0;
+            if (!read_integer_in(node, value, 1, 4000000, report)) return false;
+            constexpr std::array<int, 12> rates{9600,   19200,  38400,  57600,  115200,  230400,
+                                                460800, 500000, 576000, 921600, 1000000, 2000000};
+            if (std::find(rates.begin(), rates.end(), value) == rates.end()) {
+              std::string list;
+              for (const auto r : rates) list += (list.empty() ? "" : ", ") + std::to_string(r);
+              report(node, toml_integer(value) + " is not a serial line speed (" + list + ")");
+              return false;
+            }
+            out = value;
+            return true;
+          },
+          [](const int& value) { return toml_integer(value); }};
 }
 
 Codec<std::vector<UdpDestination>> destinations() {
@@ -535,6 +554,7 @@ std::vector<Setting> build_settings() {
     s.push_back(make("laser", name, R::laser_driver, &Config::laser, member, std::move(codec)));
   };
   laser("address", &LaserSettings::address, laser_address());
+  laser("baud", &LaserSettings::baud, baud_rate());
   laser("intensities", &LaserSettings::intensities, boolean());
   laser("connect_timeout_ms", &LaserSettings::connect_timeout_ms, integer(1, 600000));
   laser("reply_timeout_ms", &LaserSettings::reply_timeout_ms, integer(1, 600000));

@@ -39,7 +39,36 @@ TEST_CASE("config: laser address errors say what is wrong", "[config]") {
   CHECK(message("tcp://under_score:10940") == "\"under_score\" is not a valid host name");
   CHECK(message("tcp://0.0.0.0:10940") ==
         "\"tcp://0.0.0.0:10940\": the unspecified address 0.0.0.0 cannot be connected to");
-  CHECK(message("") == "\"\" does not start with \"tcp://\" (expected tcp://HOST:PORT)");
+  CHECK(message("") ==
+        "\"\" does not start with \"tcp://\" or \"serial://\" (expected tcp://HOST:PORT or serial:///dev/DEVICE)");
+}
+
+TEST_CASE("config: laser address: a serial device, kept as written", "[config]") {
+  const auto acm = parse_laser_address("serial:///dev/ttyACM0");
+  REQUIRE(acm.ok());
+  CHECK(acm.value().transport == LaserTransport::serial);
+  CHECK(acm.value().device == "/dev/ttyACM0");
+  CHECK(acm.value().to_string() == "serial:///dev/ttyACM0");
+
+  // A stable name is not resolved here: the driver follows it on every open.
+  const auto by_id = parse_laser_address("serial:///dev/serial/by-id/usb-Hokuyo_Data_Flex_for_USB-if00");
+  REQUIRE(by_id.ok());
+  CHECK(by_id.value().device == "/dev/serial/by-id/usb-Hokuyo_Data_Flex_for_USB-if00");
+
+  CHECK(parse_laser_address("tcp://192.168.0.10:10940").value().transport == LaserTransport::tcp);
+}
+
+TEST_CASE("config: serial laser address errors", "[config]") {
+  const auto message = [](std::string_view text) {
+    const auto result = parse_laser_address(text);
+    REQUIRE_FALSE(result.ok());
+    return result.errors().front().message;
+  };
+  CHECK(message("serial://") == "\"serial://\" has no device path (expected serial:///dev/DEVICE)");
+  CHECK(message("serial://ttyACM0") ==
+        "\"serial://ttyACM0\": the device path must be absolute, e.g. serial:///dev/ttyACM0");
+  CHECK(message("serial:///dev/") == "\"serial:///dev/\": the device path names a directory, not a device");
+  CHECK(message("/dev/ttyACM0") == "\"/dev/ttyACM0\": a serial device is written serial:///dev/ttyACM0");
 }
 
 TEST_CASE("config: UDP destinations are classified", "[config]") {

@@ -130,9 +130,11 @@ TEST_CASE("config: bad laser addresses", "[config]") {
   check_error("[laser]\naddress = \"tcp://192.168.0.10\"\n", "address", "laser.address",
               "\"tcp://192.168.0.10\" has no port (expected tcp://HOST:PORT)");
   check_error("[laser]\naddress = \"udp://192.168.0.10:10940\"\n", "address", "laser.address",
-              "\"udp://192.168.0.10:10940\": unsupported scheme \"udp\" (expected tcp://HOST:PORT)");
+              "\"udp://192.168.0.10:10940\": unsupported scheme \"udp\" (expected tcp://HOST:PORT or "
+              "serial:///dev/DEVICE)");
   check_error("[laser]\naddress = \"192.168.0.10:10940\"\n", "address", "laser.address",
-              "\"192.168.0.10:10940\" does not start with \"tcp://\" (expected tcp://HOST:PORT)");
+              "\"192.168.0.10:10940\" does not start with \"tcp://\" or \"serial://\" (expected "
+              "tcp://HOST:PORT or serial:///dev/DEVICE)");
   check_error("[laser]\naddress = \"tcp://192.168.0.300:10940\"\n", "address", "laser.address",
               "\"192.168.0.300\" is not a valid IPv4 address");
   check_error("[laser]\naddress = \"tcp://::1:10940\"\n", "address", "laser.address",

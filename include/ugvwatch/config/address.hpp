@@ -1,5 +1,5 @@
-// Network addresses as they are written in the configuration: the laser's `tcp://HOST:PORT` and the
-// alarm destinations' `HOST:PORT`. Parsing only checks the syntax and classifies the address; no
+// Addresses as they are written in the configuration: the laser's `tcp://HOST:PORT` or
+// `serial:///dev/DEVICE` and the alarm destinations' `HOST:PORT`. Parsing only checks the syntax and classifies the address; no
 // name is resolved here (that happens when the socket is opened, so a DNS outage at start-up is a
 // connection problem, not a configuration error).
 #pragma once
@@ -25,11 +25,20 @@ struct HostPort {
   friend bool operator==(const HostPort&, const HostPort&) = default;
 };
 
-// The laser scanner's address, "tcp://HOST:PORT"; HOST is IPv4, [IPv6] or a host name.
+enum class LaserTransport { tcp, serial };
+
+// The laser scanner's address: "tcp://HOST:PORT" (HOST is IPv4, [IPv6] or a host name), or
+// "serial:///dev/ttyACM0", the SCIP 2.0 scanners on USB (CDC-ACM) or RS-232. The device path is
+// kept as written, not resolved: a stable name (/dev/serial/by-id/...) is followed anew on every
+// open, so it finds the scanner again under a new ttyACM number (docs/design.md, "Serial transport").
 struct LaserAddress {
   HostPort endpoint{"192.168.0.10", 10940, HostKind::ipv4};
+  LaserTransport transport = LaserTransport::tcp;
+  std::string device;  // serial: the absolute path of the device node (or a link to it)
 
-  [[nodiscard]] std::string to_string() const { return "tcp://" + endpoint.to_string(); }
+  [[nodiscard]] std::string to_string() const {
+    return transport == LaserTransport::serial ? "serial://" + device : "tcp://" + endpoint.to_string();
+  }
 
   friend bool operator==(const LaserAddress&, const LaserAddress&) = default;
 };

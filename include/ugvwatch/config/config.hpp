@@ -21,7 +21,8 @@ struct NodeSettings {
 };
 
 struct LaserSettings {
-  LaserAddress address;      // tcp://192.168.0.10:10940
+  LaserAddress address;      // tcp://192.168.0.10:10940 or serial:///dev/ttyACM0
+  int baud = 115200;         // serial only: the line speed (RS-232 URGs); CDC-ACM (USB) ignores it
   bool intensities = false;  // ME (ranges + intensities) instead of MD (ranges only)
   int connect_timeout_ms = 2000;
   int reply_timeout_ms = 1000;  // per handshake command
