@@ -1,12 +1,21 @@
 #include "ugvwatch/hokuyo/hokuyo_driver.hpp"
 
+#include <fcntl.h>
+#include <sys/ioctl.h>
+#include <termios.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
 #include <utility>  // before Asio: Boost 1.74 uses std::exchange without including it
 
 #include <boost/asio.hpp>
 
+#include <cerrno>
 #include <charconv>
+#include <climits>
+#include <cstdlib>
+#include <cstring>
 #include <deque>
 #include <thread>
 
@@ -14,6 +23,7 @@
 #include "ugvwatch/common/escape.hpp"
 #include "ugvwatch/common/logging.hpp"
 #include "ugvwatch/common/repeat_limiter.hpp"
+#include "ugvwatch/common/unique_fd.hpp"
 #include "ugvwatch/hokuyo/scan_stream.hpp"
 #include "ugvwatch/hokuyo/scip_handshake.hpp"
 
@@ -22,6 +32,93 @@ namespace ugvwatch::hokuyo {
 namespace asio = boost::asio;
 using tcp = asio::ip::tcp;
 using boost::system::error_code;
+
+namespace {
+
+speed_t termios_speed(int baud) {
+  switch (baud) {
+    case 9600: return B9600;
+    case 19200: return B19200;
+    case 38400: return B38400;
+    case 57600: return B57600;
+    case 230400: return B230400;
+    case 460800: return B460800;
+    case 500000: return B500000;
+    case 576000: return B576000;
+    case 921600: return B921600;
+    case 1000000: return B1000000;
+    case 2000000: return B2000000;
+    default: return B115200;
+  }
+}
+
+// What one attempt to open the serial device gave: the descriptor, or why not.
+struct OpenedDevice {
+  UniqueFd fd;
+  std::string resolved;  // the node the path led to on this open (a by-id link's target)
+  std::string error;
+};
+
+// Opens `path` as a raw 8N1 serial line, exclusively. Runs on the opener thread, never on the
+// I/O thread: open(2) of a USB CDC-ACM node waits for control transfers to the device.
+OpenedDevice open_serial_device(const std::string& path, int baud) {
+  OpenedDevice result;
+  // Resolved on every open, so that a stable name follows the scanner to its new ttyACM number.
+  if (char* real = ::realpath(path.c_str(), nullptr)) {
+    result.resolved = real;
+    std::free(real);
+  }
+  const int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    const int e = errno;
+    const std::string named = result.resolved.empty() || result.resolved == path
+                                  ? "serial device " + path
+                                  : "serial device " + path + " (" + result.resolved + ")";
+    switch (e) {
+      case EBUSY:
+        result.error = named + " is busy: another process holds it open (ModemManager, a terminal, "
+                               "another driver); see docs/design.md, \"Serial transport\"";
+        break;
+      case EACCES:
+      case EPERM:
+        result.error = named + ": permission denied (the user needs the group dialout)";
+        break;
+      case ENOENT:
+      case ENODEV:
+      case ENXIO:
+        result.error = named + " is not there (unplugged?): " + std::strerror(e);
+        break;
+      default: result.error = "cannot open " + named + ": " + std::strerror(e);
+    }
+    return result;
+  }
+  result.fd = UniqueFd(fd);
+  termios tio{};
+  if (::tcgetattr(fd, &tio) != 0) {
+    result.error = path + " is not a serial device: " + std::strerror(errno);
+    result.fd.reset();
+    return result;
+  }
+  // Nobody else may open it while we stream: a second reader would take half of every reply.
+  ::ioctl(fd, TIOCEXCL);
+  // Raw: SCIP is bytes and LFs, no echo, no CR/LF translation, no flow control characters.
+  ::cfmakeraw(&tio);
+  tio.c_cflag |= CLOCAL | CREAD;
+  tio.c_cc[VMIN] = 1;
+  tio.c_cc[VTIME] = 0;
+  ::cfsetispeed(&tio, termios_speed(baud));
+  ::cfsetospeed(&tio, termios_speed(baud));
+  if (::tcsetattr(fd, TCSANOW, &tio) != 0) {
+    result.error = "cannot set " + path + " to raw mode: " + std::strerror(errno);
+    result.fd.reset();
+    return result;
+  }
+  // Whatever a previous client left in the buffers (a stream still running) is not ours.
+  ::tcflush(fd, TCIOFLUSH);
+  return result;
+}
+
+}  // namespace
 
 // Everything that lives on the I/O thread. Members are touched only from handlers running on
 // io_, except the atomics (read by counters()) and the start/stop entry points, which post.
@@ -35,13 +132,15 @@ class HokuyoDriver::Session {
         tap_(tap),
         state_(state),
         socket_(io_),
+        serial_(io_),
         resolver_(io_),
         reply_timer_(io_),
         scan_timer_(io_),
         retry_timer_(io_),
         stream_([this](const Scan& scan) { deliver(scan); },
                 [this](std::string_view message) { report_problem(message); }) {
-    address_ = options_.host + ":" + std::to_string(options_.port);
+    serial_mode_ = !options_.device.empty();
+    address_ = serial_mode_ ? options_.device : options_.host + ":" + std::to_string(options_.port);
     stream_.set_reply_observer([this](const ScipResponse& reply) { advance_handshake(reply); });
   }
 
@@ -74,6 +173,7 @@ class HokuyoDriver::Session {
     if (!thread_.joinable()) return;
     asio::post(io_, [this] { shut_down(); });
     thread_.join();
+    opener_.join();
   }
 
   HokuyoDriverCounters counters() const {
@@ -108,6 +208,7 @@ class HokuyoDriver::Session {
 
   void connect() {
     if (stopping_) return;
+    if (serial_mode_) return open_device();
     resolver_.async_resolve(options_.host, std::to_string(options_.port),
                             [this](const error_code& ec, const tcp::resolver::results_type& results) {
                               if (ec) return fail("cannot resolve " + options_.host + ": " + ec.message());
@@ -120,25 +221,70 @@ class HokuyoDriver::Session {
                             });
   }
 
+  // The open runs on the opener thread; its result comes back to the I/O thread. The work guard
+  // keeps the I/O loop alive meanwhile, so that stop() waits for an open in flight and closes it.
+  void open_device() {
+    asio::post(opener_, [this, attempt = ++open_attempt_, work = asio::make_work_guard(io_)]() mutable {
+      auto opened = std::make_shared<OpenedDevice>(open_serial_device(options_.device, options_.baud));
+      asio::post(io_, [this, attempt, opened, work = std::move(work)] {
+        if (stopping_ || attempt != open_attempt_) return;  // the descriptor closes with `opened`
+        if (!opened->error.empty()) return fail(opened->error);
+        error_code ec;
+        serial_.assign(opened->fd.get(), ec);
+        if (ec) return fail("cannot use " + options_.device + ": " + ec.message());
+        (void)opened->fd.release();
+        if (!opened->resolved.empty() && opened->resolved != options_.device)
+          spdlog::info("laser {}: opened {}", address_, opened->resolved);
+        on_connected();
+      });
+    });
+  }
+
   void on_connected() {
-    socket_.set_option(tcp::no_delay(true));
+    if (!serial_mode_) socket_.set_option(tcp::no_delay(true));
     ++connections_;
     ++generation_;
     connected_ = true;
     const auto now = realtime_ns();
-    if (tap_) tap_->on_connected(now, address_);
-    stream_.on_connected(now, address_);
+    const auto described = serial_mode_ ? "serial://" + options_.device : address_;
+    if (tap_) tap_->on_connected(now, described);
+    stream_.on_connected(now, described);
     handshake_.emplace(options_.request, options_.steps, "u" + std::to_string(generation_ % 1000));
-    spdlog::info("laser {}: connected, starting handshake", address_);
+    spdlog::info("laser {}: {}, starting handshake", address_, serial_mode_ ? "open" : "connected");
     send(handshake_->start());
     arm(reply_timer_, options_.reply_timeout, "no reply to SCIP2.0");
     read();
   }
 
+  // A serial device that goes away ends in EOF (the tty hung up) or in EIO/ENODEV.
+  std::string read_failure(const error_code& ec) const {
+    if (!serial_mode_) return ec == asio::error::eof ? "sensor closed the connection" : "read failed: " + ec.message();
+    if (ec == asio::error::eof) return "serial device hung up (unplugged?)";
+    return "serial device gone (unplugged?): read failed: " + ec.message();
+  }
+
+  template <typename Handler>
+  void read_some(Handler&& handler) {
+    if (serial_mode_) {
+      serial_.async_read_some(asio::buffer(buffer_), std::forward<Handler>(handler));
+    } else {
+      socket_.async_read_some(asio::buffer(buffer_), std::forward<Handler>(handler));
+    }
+  }
+
+  template <typename Handler>
+  void write_all(const std::string& bytes, Handler&& handler) {
+    if (serial_mode_) {
+      asio::async_write(serial_, asio::buffer(bytes), std::forward<Handler>(handler));
+    } else {
+      asio::async_write(socket_, asio::buffer(bytes), std::forward<Handler>(handler));
+    }
+  }
+
   void read() {
-    socket_.async_read_some(asio::buffer(buffer_), [this, generation = generation_](const error_code& ec, std::size_t n) {
+    read_some([this, generation = generation_](const error_code& ec, std::size_t n) {
       if (generation != generation_ || !connected_) return;
-      if (ec) return fail(ec == asio::error::eof ? "sensor closed the connection" : "read failed: " + ec.message());
+      if (ec) return fail(read_failure(ec));
       const auto now = realtime_ns();
       bytes_received_ += n;
       const std::span<const char> bytes(buffer_.data(), n);
@@ -159,7 +305,7 @@ class HokuyoDriver::Session {
 
   void write_next() {
     if (outbox_.empty() || !connected_) return;
-    asio::async_write(socket_, asio::buffer(outbox_.front()), [this, generation = generation_](const error_code& ec, std::size_t) {
+    write_all(outbox_.front(), [this, generation = generation_](const error_code& ec, std::size_t) {
       if (generation != generation_ || !connected_) return;
       if (ec) return fail("write failed: " + ec.message());
       outbox_.pop_front();
@@ -228,8 +374,15 @@ class HokuyoDriver::Session {
     reply_timer_.cancel();
     scan_timer_.cancel();
     error_code ignored;
-    socket_.shutdown(tcp::socket::shutdown_both, ignored);
-    socket_.close(ignored);
+    if (serial_mode_) {
+      // TIOCEXCL outlives our descriptor while anyone else holds the tty: give it up first, or
+      // our own next open would be refused with EBUSY.
+      if (serial_.is_open()) ::ioctl(serial_.native_handle(), TIOCNXCL);
+      serial_.close(ignored);
+    } else {
+      socket_.shutdown(tcp::socket::shutdown_both, ignored);
+      socket_.close(ignored);
+    }
     outbox_.clear();
     if (connected_) {
       const auto now = realtime_ns();
@@ -258,6 +411,7 @@ class HokuyoDriver::Session {
 
   void shut_down() {
     stopping_ = true;
+    ++open_attempt_;  // an open in flight is closed when it comes back
     retry_timer_.cancel();
     resolver_.cancel();
     if (!connected_) {
@@ -288,7 +442,9 @@ class HokuyoDriver::Session {
   std::string address_;
 
   asio::io_context io_;
+  asio::thread_pool opener_{1};  // serial opens, which may block, off the I/O thread
   tcp::socket socket_;
+  asio::serial_port serial_;
   tcp::resolver resolver_;
   asio::steady_timer reply_timer_;
   asio::steady_timer scan_timer_;
@@ -303,6 +459,8 @@ class HokuyoDriver::Session {
   std::deque<std::string> outbox_;
   bool connected_ = false;
   bool stopping_ = false;
+  bool serial_mode_ = false;
+  std::uint64_t open_attempt_ = 0;
   std::uint64_t generation_ = 0;  // invalidates handlers of a closed connection
   std::chrono::milliseconds backoff_{options_.backoff_min};
   std::int64_t last_scan_mono_ns_ = 0;
@@ -322,12 +480,24 @@ void HokuyoDriver::start() { session_->run(); }
 void HokuyoDriver::stop() { session_->stop(); }
 HokuyoDriverCounters HokuyoDriver::counters() const { return session_->counters(); }
 
+std::string HokuyoDriver::parse_address(std::string_view address, HokuyoDriverOptions& options) {
+  if (address.starts_with("serial://")) {
+    const auto path = address.substr(9);
+    if (!path.starts_with('/') || path.size() < 2)
+      return "laser address '" + std::string(address) + "': expected serial:///dev/DEVICE (an absolute path)";
+    options.device = std::string(path);
+    return {};
+  }
+  options.device.clear();
+  return parse_address(address, options.host, options.port);
+}
+
 std::string HokuyoDriver::parse_address(std::string_view address, std::string& host, std::uint16_t& port) {
   std::string_view rest = address;
   if (rest.starts_with("tcp://")) {
     rest.remove_prefix(6);
   } else if (rest.find("://") != std::string_view::npos) {
-    return "laser address '" + std::string(address) + "': only tcp:// is supported";
+    return "laser address '" + std::string(address) + "': only tcp:// and serial:// are supported";
   }
   std::string_view host_part;
   std::string_view port_part;

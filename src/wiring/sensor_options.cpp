@@ -7,6 +7,8 @@ hokuyo::HokuyoDriverOptions laser_driver_options(const config::Config& config) {
   hokuyo::HokuyoDriverOptions o;
   o.host = laser.address.endpoint.host;
   o.port = laser.address.endpoint.port;
+  if (laser.address.transport == config::LaserTransport::serial) o.device = laser.address.device;
+  o.baud = laser.baud;
   o.steps.first = laser.first_step;
   o.steps.last = laser.last_step;
   o.request.cluster = laser.cluster;
