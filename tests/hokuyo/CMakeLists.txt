@@ -1,4 +1,4 @@
 ugvwatch_test(test_hokuyo_codec SOURCES test_scip_codec.cpp LIBS ugvwatch_hokuyo)
-ugvwatch_test(test_hokuyo_driver SOURCES test_driver_socket.cpp LIBS ugvwatch_hokuyo ugvwatch_sim_sensor TIMEOUT 60)
+ugvwatch_test(test_hokuyo_driver SOURCES test_driver_socket.cpp test_driver_serial.cpp LIBS ugvwatch_hokuyo ugvwatch_sim_sensor TIMEOUT 60)
 ugvwatch_test(test_hokuyo_clock SOURCES test_device_clock.cpp LIBS ugvwatch_hokuyo)
 ugvwatch_test(test_hokuyo_fuzz_regressions SOURCES fuzz_regressions_test.cpp LIBS ugvwatch_hokuyo)

@@ -1,6 +1,10 @@
 #include "ugvwatch/sim/simulated_sensor.hpp"
 
 #include <fcntl.h>
+#include <pty.h>
+#include <sys/ioctl.h>
+#include <termios.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -16,6 +20,12 @@
 
 #include <boost/asio.hpp>
 
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+
+#include "ugvwatch/common/clock.hpp"
+#include "ugvwatch/common/unique_fd.hpp"
 #include "ugvwatch/hokuyo/scan_decoder.hpp"
 #include "ugvwatch/hokuyo/scip_codec.hpp"
 #include "ugvwatch/sim/scip_replies.hpp"
@@ -30,6 +40,43 @@ using steady = std::chrono::steady_clock;
 namespace {
 
 constexpr std::uint32_t kWrapMask = 0xFFFFFFu;
+// A device's send FIFO: what a host does not read is lost, not queued without bound.
+constexpr std::size_t kMaxQueuedBytes = 256 * 1024;
+constexpr int kMaxUnreadOnPty = 16 * 1024;
+
+struct Pty {
+  UniqueFd master;
+  UniqueFd slave;  // held open, so the master never reads EIO while no host has the device open
+  std::string name;
+};
+
+// A raw pseudo-terminal: no echo, no line editing, no CR/LF translation, as a CDC-ACM line.
+Pty open_pty() {
+  int master = -1;
+  int slave = -1;
+  char name[128] = {};
+  if (::openpty(&master, &slave, name, nullptr, nullptr) != 0)
+    throw std::runtime_error(std::string("openpty: ") + std::strerror(errno));
+  Pty pty{UniqueFd(master), UniqueFd(slave), name};
+  termios tio{};
+  ::tcgetattr(slave, &tio);
+  ::cfmakeraw(&tio);
+  ::tcsetattr(slave, TCSANOW, &tio);
+  // Not inherited by processes the owner starts (a driver under test must see the hang-up).
+  ::fcntl(master, F_SETFD, FD_CLOEXEC);
+  ::fcntl(slave, F_SETFD, FD_CLOEXEC);
+  return pty;
+}
+
+// Points `link` at `target` in one step (a new link renamed over the old), as udev re-points a
+// /dev/serial/by-id name: a reader never finds the name missing or half-made.
+void point_link(const std::string& link, const std::string& target) {
+  const auto temporary = link + ".new";
+  std::error_code ec;
+  std::filesystem::remove(temporary, ec);
+  std::filesystem::create_symlink(target, temporary);
+  std::filesystem::rename(temporary, link);
+}
 
 struct Stream {
   hokuyo::ScanRequest request;
@@ -47,6 +94,7 @@ class SimulatedSensor::Impl {
         source_(std::move(source)),
         acceptor_(io_),
         scan_timer_(io_),
+        replug_timer_(io_),
         rng_(options_.seed),
         period_ns_(sim::scan_period_ns(options_.sensor)),
         ranges_(step_count(options_.sensor)),
@@ -56,6 +104,12 @@ class SimulatedSensor::Impl {
   }
 
   void start() {
+    if (!options_.pty_link.empty()) {
+      plug(open_pty());
+      schedule_scan();
+      thread_ = std::thread([this] { io_.run(); });
+      return;
+    }
     const auto address = asio::ip::make_address(options_.bind_address);
     const tcp::endpoint endpoint(address, options_.port);
     acceptor_.open(endpoint.protocol());
@@ -76,10 +130,24 @@ class SimulatedSensor::Impl {
       error_code ignored;
       acceptor_.close(ignored);
       scan_timer_.cancel();
+      replug_timer_.cancel();
+      stopped_ = true;
       close_client();
+      spare_pty_.reset();
       io_.stop();
     });
     thread_.join();
+  }
+
+  std::string pty_name() const {
+    std::lock_guard lock(counters_mutex_);
+    return pty_name_;
+  }
+
+  std::int64_t scan_start_realtime_ns(std::uint64_t index) const {
+    std::lock_guard lock(counters_mutex_);
+    const auto since_boot = std::chrono::duration_cast<std::chrono::nanoseconds>(scan_start(index) - boot_time_);
+    return boot_realtime_ns_ + since_boot.count();
   }
 
   void drop_client() {
@@ -105,6 +173,7 @@ class SimulatedSensor::Impl {
   void boot() {
     std::lock_guard lock(counters_mutex_);
     boot_time_ = steady::now();
+    boot_realtime_ns_ = realtime_ns();
     clock_initial_ms_ = booted_once_ ? 0 : options_.clock.initial_ms;  // a reboot restarts the counter
     booted_once_ = true;
   }
@@ -155,12 +224,66 @@ class SimulatedSensor::Impl {
     });
   }
 
-  void close_client() {
-    if (!socket_) return;
+  // --- the pty: a device plugged in, then unplugged ------------------------------------------
+  void plug(Pty pty) {
+    point_link(options_.pty_link, pty.name);
+    pty_slave_ = std::move(pty.slave);
+    pty_.emplace(io_, pty.master.release());
+    {
+      std::lock_guard lock(counters_mutex_);
+      pty_name_ = pty.name;
+      ++counters_.connections;
+    }
+    ++client_generation_;
+    scans_on_connection_ = 0;
+    line_.clear();
+    read();
+  }
+
+  void unplug() {
+    // The next pty is taken before this one is given back, so that the device comes back under
+    // another number, as a replugged USB scanner does: only the link finds it.
+    if (!stopped_) {
+      try {
+        spare_pty_ = open_pty();
+      } catch (const std::exception&) {
+        spare_pty_.reset();
+      }
+    }
     error_code ignored;
-    socket_->shutdown(tcp::socket::shutdown_both, ignored);
-    socket_->close(ignored);
-    socket_.reset();
+    pty_->close(ignored);
+    pty_.reset();
+    pty_slave_.reset();
+    std::error_code link_ec;
+    std::filesystem::remove(options_.pty_link, link_ec);
+    {
+      std::lock_guard lock(counters_mutex_);
+      pty_name_.clear();
+    }
+    if (stopped_) return;
+    replug_timer_.expires_after(std::chrono::milliseconds(options_.faults.replug_ms));
+    replug_timer_.async_wait([this](const error_code& ec) {
+      if (ec || stopped_ || pty_) return;
+      try {
+        plug(spare_pty_ ? std::move(*spare_pty_) : open_pty());
+      } catch (const std::exception&) {
+      }
+      spare_pty_.reset();
+    });
+  }
+
+  bool has_client() const { return socket_.has_value() || pty_.has_value(); }
+
+  void close_client() {
+    if (!has_client()) return;
+    if (pty_) {
+      unplug();
+    } else {
+      error_code ignored;
+      socket_->shutdown(tcp::socket::shutdown_both, ignored);
+      socket_->close(ignored);
+      socket_.reset();
+    }
     ++client_generation_;
     stream_.reset();
     outbox_.clear();
@@ -170,9 +293,26 @@ class SimulatedSensor::Impl {
     time_adjust_ = false;
   }
 
+  template <typename Handler>
+  void read_some(Handler&& handler) {
+    if (pty_) {
+      pty_->async_read_some(asio::buffer(read_buffer_), std::forward<Handler>(handler));
+    } else {
+      socket_->async_read_some(asio::buffer(read_buffer_), std::forward<Handler>(handler));
+    }
+  }
+
+  template <typename Handler>
+  void write_all(const std::string& bytes, Handler&& handler) {
+    if (pty_) {
+      asio::async_write(*pty_, asio::buffer(bytes), std::forward<Handler>(handler));
+    } else {
+      asio::async_write(*socket_, asio::buffer(bytes), std::forward<Handler>(handler));
+    }
+  }
+
   void read() {
-    socket_->async_read_some(asio::buffer(read_buffer_), [this, generation = client_generation_](const error_code& ec,
-                                                                                                std::size_t n) {
+    read_some([this, generation = client_generation_](const error_code& ec, std::size_t n) {
       if (generation != client_generation_) return;
       if (ec) return close_client();
       for (std::size_t i = 0; i < n; ++i) {
@@ -184,7 +324,7 @@ class SimulatedSensor::Impl {
           line_.push_back(c);
         }
       }
-      if (socket_ && generation == client_generation_) read();
+      if (has_client() && generation == client_generation_) read();
     });
   }
 
@@ -290,7 +430,7 @@ class SimulatedSensor::Impl {
   }
 
   void on_scan_complete(std::uint64_t index) {
-    if (!socket_ || !stream_ || !laser_on_) return;
+    if (!has_client() || !stream_ || !laser_on_) return;
     if (steady::now() < stalled_until_) return;
     auto& s = *stream_;
     if (s.request.interval > 0 && s.skipped++ % (s.request.interval + 1) != 0) return;
@@ -391,7 +531,16 @@ class SimulatedSensor::Impl {
 
   // --- writing -----------------------------------------------------------------------------
   void send(std::string bytes) {
-    if (!socket_ || bytes.empty()) return;
+    if (!has_client() || bytes.empty()) return;
+    std::size_t queued = 0;
+    for (const auto& piece : outbox_) queued += piece.bytes.size();
+    if (queued + bytes.size() > kMaxQueuedBytes) return;  // nobody reads the device: the bytes are lost
+    if (pty_) {
+      // A USB scanner streams whether or not its host reads; what the host leaves unread is lost,
+      // not delivered late to whoever opens the device next.
+      int unread = 0;
+      if (::ioctl(pty_slave_.get(), FIONREAD, &unread) == 0 && unread > kMaxUnreadOnPty) return;
+    }
     if (!options_.faults.split_writes) {
       outbox_.push_back({std::move(bytes), false});
     } else {
@@ -407,7 +556,7 @@ class SimulatedSensor::Impl {
   }
 
   void write_next() {
-    if (outbox_.empty() || !socket_) {
+    if (outbox_.empty() || !has_client()) {
       writing_ = false;
       return;
     }
@@ -420,8 +569,7 @@ class SimulatedSensor::Impl {
       });
       return;
     }
-    asio::async_write(*socket_, asio::buffer(outbox_.front().bytes),
-                      [this, generation = client_generation_](const error_code& ec, std::size_t) {
+    write_all(outbox_.front().bytes, [this, generation = client_generation_](const error_code& ec, std::size_t) {
                         if (generation != client_generation_) return;
                         if (ec) return close_client();
                         outbox_.pop_front();
@@ -440,11 +588,18 @@ class SimulatedSensor::Impl {
   tcp::acceptor acceptor_;
   asio::steady_timer scan_timer_;
   std::optional<tcp::socket> socket_;
+  asio::steady_timer replug_timer_;
+  std::optional<asio::posix::stream_descriptor> pty_;
+  UniqueFd pty_slave_;
+  std::optional<Pty> spare_pty_;
+  std::string pty_name_;  // guarded by counters_mutex_
+  bool stopped_ = false;
   std::thread thread_;
   std::uint16_t port_ = 0;
   std::mt19937_64 rng_;
 
   steady::time_point boot_time_;
+  std::int64_t boot_realtime_ns_ = 0;
   std::uint64_t clock_initial_ms_ = 0;
   bool booted_once_ = false;
   steady::time_point booting_until_{};
@@ -478,6 +633,10 @@ void SimulatedSensor::stop() { impl_->stop(); }
 std::uint16_t SimulatedSensor::port() const { return impl_->port(); }
 SimulatedSensorCounters SimulatedSensor::counters() const { return impl_->counters(); }
 void SimulatedSensor::drop_client() { impl_->drop_client(); }
+std::string SimulatedSensor::pty_name() const { return impl_->pty_name(); }
+std::int64_t SimulatedSensor::scan_start_realtime_ns(std::uint64_t index) const {
+  return impl_->scan_start_realtime_ns(index);
+}
 std::uint32_t SimulatedSensor::device_ms_of_scan(std::uint64_t index) const { return impl_->device_ms_of_scan(index); }
 std::int64_t SimulatedSensor::scan_period_ns() const { return impl_->period_ns(); }
 
