@@ -126,6 +126,15 @@ ScipHandshake::Step ScipHandshake::on_reply(const ScipResponse& reply) {
       step.send = issue(Stage::stream);
       break;
     case Stage::stream:
+      if (status != "00" && request_.intensities) {
+        // Models without intensities (the URG-04LX-UG01) do not know ME: say what to change.
+        step.failure = "ME (ranges and intensities) refused with status " + shown + " (" +
+                       std::string(status_meaning(reply.command(), status)) + ") by the " +
+                       (parameters_ ? escape_bytes(parameters_->model) : std::string("sensor")) +
+                       ": it may have no intensities; set laser.intensities = false";
+        step.configuration = true;
+        return step;
+      }
       if (status != "00") return refuse("stream command");
       stage_ = Stage::streaming;
       step.streaming = true;

@@ -276,6 +276,27 @@ TEST_CASE("serial: a silent device goes stale, then is reopened and streams agai
   CHECK(rig.driver->state() == SensorState::ok);
 }
 
+TEST_CASE("serial: intensities asked of a scanner without ME: one clear error, retried at the slowest back-off",
+          "[hokuyo][serial][fault]") {
+  auto sensor_options = urg_1024();
+  sensor_options.sensor.model = "URG-04LX-UG01";
+  sensor_options.has_intensities = false;
+  hokuyo::HokuyoDriverOptions options;
+  options.request.intensities = true;
+  SerialRig rig(sensor_options, options);
+  rig.driver->start();
+  std::this_thread::sleep_for(600ms);
+  CHECK(rig.collected.scans().empty());
+  CHECK(rig.driver->state() == SensorState::down);
+  const auto reasons = rig.reasons();
+  REQUIRE_FALSE(reasons.empty());
+  CHECK_THAT(reasons.back(), Catch::Contains("ME (ranges and intensities) refused") &&
+                                 Catch::Contains("URG-04LX-UG01") &&
+                                 Catch::Contains("set laser.intensities = false"));
+  // Retried at the slowest back-off (200 ms here), not in a tight loop.
+  CHECK(rig.driver->counters().connections <= 4);
+}
+
 TEST_CASE("serial: stop() returns promptly while the device is away", "[hokuyo][serial]") {
   SerialRig rig({}, {}, /*start_sensor=*/false);
   rig.driver->start();

@@ -55,6 +55,8 @@ struct SimulatedSensorOptions {
   // closes the pty and removes the link; replug_ms later the link points at a new pty, of
   // another number.
   std::string pty_link;
+  // false: a model without intensities (URG-04LX-UG01): ME and GE are unknown commands ("0E").
+  bool has_intensities = true;
   hokuyo::SensorParameters sensor = utm30lx_ew_parameters();  // what PP reports, and the pacing
   SensorClockModel clock;
   SensorFaults faults;

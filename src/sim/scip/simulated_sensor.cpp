@@ -357,7 +357,10 @@ class SimulatedSensor::Impl {
       return send(status_reply(echo, "00"));
     }
     if (command == "TM") return handle_time(echo, body);
-    if (hokuyo::is_scan_command(command)) return handle_scan_command(echo, body);
+    if (hokuyo::is_scan_command(command)) {
+      if (!options_.has_intensities && (command == "ME" || command == "GE")) return send(status_reply(echo, "0E"));
+      return handle_scan_command(echo, body);
+    }
     send(status_reply(echo, "0E"));
   }
 
