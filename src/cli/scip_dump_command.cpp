@@ -27,6 +27,7 @@ struct Options {
   std::optional<int> start;  // unset: the sensor's first step (PP's AMIN)
   std::optional<int> end;    // unset: its last step (AMAX)
   double silence_limit_s = 10.0;
+  int baud = 115200;
 };
 
 void print_scan(const Scan& scan, std::uint64_t seq, std::string& line) {
@@ -75,10 +76,11 @@ int run_recording(const Options& o) {
 int run(const Options& o) {
   if (!o.recording.empty()) return run_recording(o);
   hokuyo::HokuyoDriverOptions options;
-  if (const auto error = hokuyo::HokuyoDriver::parse_address(o.laser, options.host, options.port); !error.empty()) {
+  if (const auto error = hokuyo::HokuyoDriver::parse_address(o.laser, options); !error.empty()) {
     std::cerr << "ugvwatch scip-dump: --laser: " << error << "\n";
     return 2;
   }
+  options.baud = o.baud;
   options.request.intensities = o.intensities;
   options.steps.first = o.start;
   options.steps.last = o.end;
@@ -142,13 +144,17 @@ int run(const Options& o) {
 Runner add_scip_dump(CLI::App& app) {
   auto options = std::make_shared<Options>();
   auto* sub = app.add_subcommand("scip-dump", "Decode a live SCIP 2.0 stream: one JSON line per valid scan");
-  auto* laser = sub->add_option("--laser", options->laser, "sensor address, tcp://HOST:PORT");
+  auto* laser = sub->add_option("--laser", options->laser, "sensor address, tcp://HOST:PORT or serial:///dev/DEVICE");
   auto* recording = sub->add_option("--recording", options->recording, "decode a recording directory instead");
   laser->excludes(recording);
   sub->add_option("--speed", options->speed, "with --recording: 1 = recorded speed, 0 = as fast as possible")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--count", options->count, "exit 0 after N scans (0: until interrupted)")
       ->check(CLI::NonNegativeNumber);
+  sub->add_option("--baud", options->baud, "with serial://: the line speed (a USB scanner ignores it)")
+      ->check(CLI::IsMember(std::vector<int>{9600, 19200, 38400, 57600, 115200, 230400, 460800, 500000, 576000,
+                                             921600, 1000000, 2000000}))
+      ->capture_default_str();
   sub->add_flag("--intensities", options->intensities, "stream ranges and intensities (ME)");
   sub->add_option("--start", options->start, "first step (default: the sensor's first, AMIN of its PP reply)")
       ->check(CLI::Range(0, 9999));

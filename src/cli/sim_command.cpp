@@ -1,5 +1,6 @@
-// ugvwatch sim: a simulated UTM-30LX-EW on TCP (SCIP 2.0), serving a scene or a recording, and
-// optionally a GigE Vision camera that shows the same scene.
+// ugvwatch sim: a simulated UTM-30LX-EW on TCP (SCIP 2.0), or a USB Hokuyo on a pseudo-terminal
+// behind a stable link (--pty), serving a scene or a recording, and optionally a GigE Vision
+// camera that shows the same scene.
 #include <algorithm>
 #include <atomic>
 #include <charconv>
@@ -32,6 +33,8 @@ namespace {
 struct Options {
   std::string bind = "127.0.0.1";
   std::uint16_t port = 10940;
+  std::string pty_link;  // non-empty: serve on a pty behind this symlink instead of TCP
+  bool no_intensities = false;
   std::string scene = "gym_moving";
   std::uint64_t seed = 1;
   double seconds = 0;
@@ -222,6 +225,8 @@ int run(const Options& o) {
   sim::SimulatedSensorOptions options;
   options.bind_address = o.bind;
   options.port = o.port;
+  options.pty_link = o.pty_link;
+  options.has_intensities = !o.no_intensities;
   options.clock = o.clock;
   options.faults = o.faults;
   options.seed = o.seed;
@@ -249,7 +254,11 @@ int run(const Options& o) {
   try {
     simulated.start();
   } catch (const std::exception& e) {
-    std::cerr << "ugvwatch sim: cannot listen on " << o.bind << ":" << o.port << ": " << e.what() << "\n";
+    if (!o.pty_link.empty()) {
+      std::cerr << "ugvwatch sim: --pty " << o.pty_link << ": " << e.what() << "\n";
+    } else {
+      std::cerr << "ugvwatch sim: cannot listen on " << o.bind << ":" << o.port << ": " << e.what() << "\n";
+    }
     return 1;
   }
   std::unique_ptr<sim::FakeGigECamera> camera;
@@ -265,8 +274,10 @@ int run(const Options& o) {
               << " showing the same scene" << std::endl;
   }
   install_interrupt_handlers();
-  // Scripts read the port (which may have been chosen by the system) from this line.
-  std::cout << "sim: " << options.sensor.model << " on tcp://" << o.bind << ":" << simulated.port()
+  // Scripts read the port (which may have been chosen by the system), or the link, from this line.
+  const auto where = o.pty_link.empty() ? "tcp://" + o.bind + ":" + std::to_string(simulated.port())
+                                        : "serial://" + o.pty_link + " (" + simulated.pty_name() + ")";
+  std::cout << "sim: " << options.sensor.model << " on " << where
             << (real                   ? " real scans " + o.real_scans
                 : o.recording.empty() ? " scene " + o.scene + " seed " + std::to_string(o.seed)
                                       : " recording " + o.recording)
@@ -293,9 +304,17 @@ int run(const Options& o) {
 
 Runner add_sim(CLI::App& app) {
   auto o = std::make_shared<Options>();
-  auto* sub = app.add_subcommand("sim", "Simulated UTM-30LX-EW on TCP (SCIP 2.0) serving a simulated scene");
+  auto* sub = app.add_subcommand(
+      "sim", "Simulated UTM-30LX-EW on TCP (SCIP 2.0), or a USB Hokuyo on a pty, serving a simulated scene");
   sub->add_option("--bind", o->bind, "address to listen on")->capture_default_str();
   sub->add_option("--port", o->port, "TCP port (0: any free port, printed on start)")->capture_default_str();
+  sub->add_option("--pty", o->pty_link,
+                  "serve on a pseudo-terminal behind this symlink instead of TCP (a USB scanner's stable "
+                  "name); unplugging faults close the pty and re-point the link to a new one");
+  sub->add_option("--replug-ms", o->faults.replug_ms,
+                  "with --pty: an unplugged device is back after this many ms, on a new pty")
+      ->check(CLI::Range(0, 600000))
+      ->capture_default_str();
   sub->add_option("--scene", o->scene, "walls_and_cylinders, gym_static, gym_moving or outdoor_moving")
       ->capture_default_str();
   sub->add_option("--seed", o->seed, "scene seed")->capture_default_str();
@@ -322,11 +341,14 @@ Runner add_sim(CLI::App& app) {
   sub->add_option("--garbage-every", o->faults.garbage_every, "send garbage bytes before every Nth scan");
   sub->add_option("--truncate-every", o->faults.truncate_every, "cut every Nth scan reply short");
   sub->add_flag("--split-writes", o->faults.split_writes, "send replies in small pieces");
-  sub->add_option("--disconnect-after", o->faults.disconnect_after, "drop the client after N scans");
+  sub->add_option("--disconnect-after", o->faults.disconnect_after,
+                  "drop the client after N scans (with --pty: unplug, back after --replug-ms on a new pty)");
   sub->add_option("--stall-after", o->faults.stall_after, "stop sending after N scans for --stall-ms");
   sub->add_option("--stall-ms", o->faults.stall_ms, "length of a stall")->check(CLI::NonNegativeNumber);
   sub->add_option("--reboot-after", o->faults.reboot_after, "reboot the sensor after N scans on a connection");
   sub->add_flag("--no-time-sync", o->faults.refuse_time_sync, "refuse the TM time-sync commands");
+  sub->add_flag("--no-intensities", o->no_intensities,
+                "a model without intensities (URG-04LX-UG01): refuse ME and GE as unknown commands");
   sub->add_flag("--camera", o->camera,
                 "also serve a GigE Vision camera (Aravis' fake camera) that shows the scene; needs --scene");
   sub->add_option("--camera-interface", o->camera_interface, "address or interface of the camera")

@@ -2,7 +2,11 @@
 // its threads are not the test's. Needs UGVWATCH_CLI_PATH, the built `ugvwatch`.
 #pragma once
 
+#include <unistd.h>
+
+#include <atomic>
 #include <csignal>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -37,6 +41,44 @@ class SimProcess {
   }
   ChildProcess process_;
   std::uint16_t port_ = 0;
+};
+
+// `ugvwatch sim --pty LINK`: the simulated sensor on a pseudo-terminal behind a link of this
+// test's own in the temporary directory, as a USB scanner behind its /dev/serial/by-id name.
+class PtySimProcess {
+ public:
+  explicit PtySimProcess(const std::vector<std::string>& flags = {}, int seconds = 60)
+      : link_(link_path()), process_(argv(link_, flags, seconds)) {
+    const std::string line = " on serial://" + link_;
+    if (!process_.wait_for_stdout(line, std::chrono::seconds(20)))
+      throw std::runtime_error("sim --pty did not start: " + process_.err());
+    process_.wait_for_stdout("\n", std::chrono::seconds(1));
+  }
+  ~PtySimProcess() {
+    ::kill(process_.pid(), SIGTERM);
+    process_.finish(std::chrono::seconds(5));
+    std::error_code ec;
+    std::filesystem::remove(link_, ec);
+  }
+  [[nodiscard]] const std::string& link() const { return link_; }
+  [[nodiscard]] std::string address() const { return "serial://" + link_; }
+  ChildProcess& process() { return process_; }
+
+ private:
+  static std::string link_path() {
+    static std::atomic<int> counter{0};
+    return (std::filesystem::temp_directory_path() /
+            ("ugvwatch-sim-pty-" + std::to_string(::getpid()) + "-" + std::to_string(counter++)))
+        .string();
+  }
+  static std::vector<std::string> argv(const std::string& link, const std::vector<std::string>& flags, int seconds) {
+    std::vector<std::string> a = {UGVWATCH_CLI_PATH, "sim", "--pty", link, "--scene", "gym_static",
+                                  "--seconds", std::to_string(seconds)};
+    a.insert(a.end(), flags.begin(), flags.end());
+    return a;
+  }
+  std::string link_;
+  ChildProcess process_;
 };
 
 }  // namespace ugvwatch::testing
