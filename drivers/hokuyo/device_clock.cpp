@@ -35,6 +35,7 @@ void DeviceClock::finish_sync() {
                                      [](const auto& a, const auto& b) { return a.rtt_ns < b.rtt_ns; });
   best_rtt_ns_ = best->rtt_ns;
   anchor(best->raw_ms, best->host_mid_ns);
+  first_scan_after_sync_ = true;
   session_samples_.clear();
 }
 
@@ -67,6 +68,24 @@ void DeviceClock::anchor(std::uint32_t raw_ms, std::int64_t host_ns) {
 }
 
 std::int64_t DeviceClock::unwrap(std::uint32_t raw_ms, std::int64_t received_ns) {
+  const auto unwrapped = unwrap_counter(raw_ms, received_ns);
+  last_scan_ms_ = unwrapped;
+  return unwrapped;
+}
+
+std::int64_t DeviceClock::unwrap_counter(std::uint32_t raw_ms, std::int64_t received_ns) {
+  if (session_anchored_ && first_scan_after_sync_) {
+    first_scan_after_sync_ = false;
+    // A scan that began before the TM exchange ended carries a stamp behind the anchor by less
+    // than a scan or two: the same counter, not one reset under us.
+    const auto behind = (static_cast<std::int64_t>(last_raw_ms_) - raw_ms + kWrapMs) % kWrapMs;
+    const auto period_ms = scan_period_ns_ > 0 ? scan_period_ns_ / kNsPerMs : 100;
+    if (behind > 0 && behind <= 2 * period_ms + 1 && last_unwrapped_ms_ - behind > last_scan_ms_) {
+      last_unwrapped_ms_ -= behind;
+      last_raw_ms_ = raw_ms;
+      return last_unwrapped_ms_;
+    }
+  }
   if (!session_anchored_) {
     // No TM exchange this session: the scan arrived about one period after its stamp.
     anchor(raw_ms, received_ns - scan_period_ns_);

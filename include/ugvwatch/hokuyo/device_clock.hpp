@@ -17,6 +17,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <boost/circular_buffer.hpp>
 #include <optional>
 
@@ -68,6 +69,7 @@ class DeviceClock {
   void anchor(std::uint32_t raw_ms, std::int64_t host_ns);
   std::int64_t unwrap(std::uint32_t raw_ms, std::int64_t received_ns);
   void track_drift(std::int64_t device_ns, std::int64_t received_ns);
+  std::int64_t unwrap_counter(std::uint32_t raw_ms, std::int64_t received_ns);
   void refit();
 
   std::int64_t scan_period_ns_;
@@ -78,6 +80,10 @@ class DeviceClock {
   std::int64_t epoch_ms_ = 0;
   std::uint32_t last_raw_ms_ = 0;
   std::int64_t last_unwrapped_ms_ = -1;
+  // The first scan after a TM anchor may have started before the last TM1 sample (a stream command
+  // sent within the scan that was under way): a stamp a little behind the anchor is that scan.
+  bool first_scan_after_sync_ = false;
+  std::int64_t last_scan_ms_ = std::numeric_limits<std::int64_t>::min();
 
   // Mapping: host_ns = device_ns + offset_ns_ + drift_ * (device_ns - reference_device_ns_).
   std::int64_t offset_ns_ = 0;
