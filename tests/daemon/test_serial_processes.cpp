@@ -43,7 +43,7 @@ struct DumpedScan {
   std::vector<std::uint32_t> ranges;
 };
 
-// One scip-dump JSON line; the fields it prints in order (CONTRACTS §3).
+// One scip-dump JSON line: the fields this test reads.
 std::optional<DumpedScan> parse_line(const std::string& line) {
   DumpedScan scan;
   const auto number_after = [&](const std::string& key) -> std::optional<std::int64_t> {
