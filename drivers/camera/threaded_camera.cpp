@@ -92,7 +92,6 @@ void ThreadedCamera::drive() {
     OpenResult opened = backend_->open(stop_requested_);
     if (stop_requested_) break;
     if (!opened.camera) {
-      ++open_failures_;
       // The same failure every few seconds for hours would flood the journal: log it on change.
       if (opened.error != last_open_error_) {
         spdlog::warn("{} (retrying with back-off up to {} ms)", opened.error, timing_.backoff_max.count());
@@ -103,6 +102,8 @@ void ThreadedCamera::drive() {
         }
       }
       set_state(SensorState::down, opened.error);
+      // Counted after the report, so whoever sees the count move also sees why.
+      ++open_failures_;
       if (!sleep_for(backoff)) break;
       backoff = std::min(backoff * 2, timing_.backoff_max);
       continue;

@@ -113,7 +113,9 @@ TEST_CASE("recorded camera: a recording that is not there is a camera that is do
   timing.backoff_max = 100ms;
   auto camera = camera::make_recorded_camera(dir / "rec", 1.0, 500ms, log.callbacks(), timing);
   camera->start();
-  REQUIRE(test::wait_for([&] { return log.last_state() == SensorState::down; }, 5s));
+  // "Down" comes at once ("opening the camera"); the first failed open says why.
+  REQUIRE(test::wait_for([&] { return camera->counters().open_failures >= 1; }, 5s));
+  CHECK(log.last_state() == SensorState::down);
   CHECK_THAT(log.last_reason(), Catch::Contains("replay") && Catch::Contains((dir / "rec").string()));
   CHECK(log.frame_count() == 0);
   write_recording(dir / "rec");
