@@ -326,13 +326,12 @@ TEST_CASE("a sensor without time sync still streams, stamped from arrival", "[ho
 
 TEST_CASE("host stamps track the real scan start within a few milliseconds", "[hokuyo][socket]") {
   Rig rig;
-  const auto t0 = realtime_ns();
   rig.driver->start();
   REQUIRE(rig.collected.wait_for(20, 5s));
   const auto scans = rig.collected.scans();
-  // The simulated sensor booted at about t0 on the host; scan k starts at boot + 25 ms * k.
+  // The truth is when the sensor itself started each scan, not when the test started the rig:
+  // starting threads can take tens of milliseconds on a loaded (or sanitized) machine.
   for (const auto& s : scans) {
-    const auto expected = t0 + static_cast<std::int64_t>(testing::pattern_index(s)) * 25'000'000;
-    CHECK(std::abs(s.host_ns - expected) < 5'000'000);
+    CHECK(std::abs(s.host_ns - rig.sensor->scan_start_realtime_ns(testing::pattern_index(s))) < 5'000'000);
   }
 }
