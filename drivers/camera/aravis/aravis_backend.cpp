@@ -4,9 +4,12 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <deque>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -116,16 +119,44 @@ std::string_view buffer_status_text(ArvBufferStatus status) {
   }
 }
 
-// Set from Aravis' heartbeat thread when the device stops answering; shared with the signal
-// handler, which the device releases (with the flag) when it is finalised.
-using LostFlag = std::shared_ptr<std::atomic<bool>>;
+// Whether the camera was lost, and whether Aravis' heartbeat thread has said so. The heartbeat
+// emits "control-lost" at most once per device, about 5 to 8 s after the camera stopped answering,
+// and holds a reference to the device while it does: were ours dropped during the emission, the
+// device would be finalised on the heartbeat thread, which would then join itself (GLib aborts the
+// process). So the releaser keeps a released camera's device until the emission is over or can no
+// longer come (docs/cameras.md). Shared with the signal handler, which the device releases when it
+// is finalised.
+class ControlLoss {
+ public:
+  // On the heartbeat thread, inside the emission.
+  void signal() {
+    lost_.store(true);
+    {
+      std::lock_guard lock(mutex_);
+      signalled_ = true;
+    }
+    signalled_cv_.notify_all();
+  }
+  // Our own verdict (no frame for too long), before the heartbeat's.
+  void abandon() { lost_.store(true); }
+  [[nodiscard]] bool lost() const { return lost_.load(); }
 
-void on_control_lost(ArvDevice* /*device*/, gpointer data) {
-  (*static_cast<LostFlag*>(data))->store(true);
-}
-void release_lost_flag(gpointer data, GClosure* /*closure*/) {
-  delete static_cast<LostFlag*>(data);
-}
+  // Whether the heartbeat signalled by `deadline`.
+  bool wait_signalled_until(std::chrono::steady_clock::time_point deadline) {
+    std::unique_lock lock(mutex_);
+    return signalled_cv_.wait_until(lock, deadline, [this] { return signalled_; });
+  }
+
+ private:
+  std::atomic<bool> lost_{false};
+  std::mutex mutex_;
+  std::condition_variable signalled_cv_;
+  bool signalled_ = false;
+};
+using LostFlag = std::shared_ptr<ControlLoss>;
+
+void on_control_lost(ArvDevice* /*device*/, gpointer data) { (*static_cast<LostFlag*>(data))->signal(); }
+void release_lost_flag(gpointer data, GClosure* /*closure*/) { delete static_cast<LostFlag*>(data); }
 
 // What the exposure monitor of an open camera shares with it: the monitor may still be inside a
 // read when the camera is closed after it stopped answering, so it owns its state.
@@ -162,7 +193,7 @@ void monitor_exposure(const std::shared_ptr<ExposureState>& state) {
   for (;;) {
     if (state->wake.wait_for(lock, kExposureRefresh, [&] { return state->stopping; })) return;
     // A camera that stopped answering is not asked again: each read would be seconds of retries.
-    if (state->lost->load()) continue;
+    if (state->lost->lost()) continue;
     lock.unlock();
     read_exposure(*state);
     lock.lock();
@@ -189,10 +220,13 @@ class Releaser {
   Releaser& operator=(const Releaser&) = delete;
 
   // The monitor is joined before the camera goes: it may still be reading from it.
-  void release(ArvCamera* camera, ArvStream* stream, std::thread monitor) {
+  void release(ArvCamera* camera, ArvStream* stream, std::thread monitor, LostFlag loss) {
+    // Our own reference to the device, dropped only once the heartbeat cannot be emitting.
+    auto* device = ARV_DEVICE(g_object_ref(arv_camera_get_device(camera)));
     {
       std::lock_guard lock(mutex_);
-      jobs_.push_back({camera, stream, std::move(monitor)});
+      jobs_.push_back({camera, stream, device, std::move(monitor), std::move(loss),
+                       std::chrono::steady_clock::now() + kHeartbeatGivesUp});
     }
     // Started with the first release: a camera that never dies costs no thread.
     if (!thread_.joinable()) thread_ = std::thread([this] { run(); });
@@ -200,10 +234,20 @@ class Releaser {
   }
 
  private:
+  // Aravis' heartbeat retries a silent camera for 5 s of 2.5 s GVCP reads, once a second: after
+  // this long from the release (itself at least 2 s after the last frame) it has signalled, or the
+  // camera answers again and it never will.
+  static constexpr auto kHeartbeatGivesUp = std::chrono::seconds(9);
+  // From the handler's return to the end of the emission is a few calls inside GLib.
+  static constexpr auto kEmissionEnds = std::chrono::milliseconds(500);
+
   struct Job {
     ArvCamera* camera;
     ArvStream* stream;
+    ArvDevice* device;
     std::thread monitor;
+    LostFlag loss;
+    std::chrono::steady_clock::time_point heartbeat_done;
   };
 
   void run() {
@@ -218,6 +262,8 @@ class Releaser {
       if (job.monitor.joinable()) job.monitor.join();
       g_object_unref(job.stream);
       g_object_unref(job.camera);
+      if (job.loss->wait_signalled_until(job.heartbeat_done)) std::this_thread::sleep_for(kEmissionEnds);
+      g_object_unref(job.device);  // the last reference: finalised here, where the heartbeat is joined
       lock.lock();
     }
   }
@@ -404,12 +450,12 @@ class AravisOpenCamera final : public OpenCamera {
       exposure_->stopping = true;
     }
     exposure_->wake.notify_all();
-    if (lost_->load()) {
+    if (lost_->lost()) {
       // The monitor may be inside a read the dead camera never answers, and releasing the camera
       // blocks on GVCP retries for 5 to 10 s (the stream and the control channel are each closed
       // with register writes): both are left to the backend's releaser, which joins the monitor
       // before the camera goes, so that the driver can look for the camera again (and stop) at once.
-      releaser_->release(camera_, stream_, std::move(monitor_));
+      releaser_->release(camera_, stream_, std::move(monitor_), lost_);
       return;
     }
     // A camera that answers: the monitor ends within one read.
@@ -421,11 +467,11 @@ class AravisOpenCamera final : public OpenCamera {
     g_object_unref(camera_);
   }
 
-  void abandon() override { lost_->store(true); }
+  void abandon() override { lost_->abandon(); }
 
   GrabResult grab(std::chrono::milliseconds timeout, Frame& frame) override {
     GrabResult result;
-    if (lost_->load()) {
+    if (lost_->lost()) {
       result.kind = GrabResult::Kind::lost;
       result.reason = fmt::format("aravis: control of camera {} lost (it stopped answering)", label_);
       return result;
@@ -554,7 +600,7 @@ class AravisBackend final : public CameraBackend {
     }
     for (int i = 0; i < kStreamBuffers; ++i) arv_stream_push_buffer(stream, arv_buffer_new_allocate(payload));
 
-    auto lost = std::make_shared<std::atomic<bool>>(false);
+    auto lost = std::make_shared<ControlLoss>();
     g_signal_connect_data(arv_camera_get_device(camera), "control-lost", G_CALLBACK(on_control_lost),
                           new LostFlag(lost), release_lost_flag, GConnectFlags{});
 
