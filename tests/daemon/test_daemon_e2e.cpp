@@ -21,6 +21,14 @@ namespace {
 constexpr std::int64_t kScanPeriodNs = 25'000'000;
 constexpr auto kScene = sim::ScenarioKind::gym_static;
 constexpr std::uint64_t kSeed = 11;
+// Every scan is processed at 40 Hz, but not under ThreadSanitizer, whose 5-15x slowdown on two
+// cores leaves the pipeline at about 30 Hz; there the daemon may only not claim more cycles than
+// scans. (How fast the pipeline is, is measured by `ugvwatch bench`: docs/benchmarks.md.)
+#if defined(__SANITIZE_THREAD__)
+constexpr bool kFullSpeedBuild = false;
+#else
+constexpr bool kFullSpeedBuild = true;
+#endif
 
 }  // namespace
 
@@ -52,7 +60,11 @@ TEST_CASE("daemon: simulated sensor to UDP datagrams that match the ground truth
       CHECK(hb->camera == SensorState::off);
       if (hb->laser == SensorState::ok && hb->cycles_hz > 0) {
         CHECK(hb->scans_hz == Approx(40.0).margin(4.0));
-        CHECK(hb->cycles_hz == Approx(40.0).margin(4.0));
+        if constexpr (kFullSpeedBuild) {
+          CHECK(hb->cycles_hz == Approx(40.0).margin(4.0));
+        } else {
+          CHECK(hb->cycles_hz <= hb->scans_hz + 4.0);
+        }
       }
       continue;
     }
