@@ -10,6 +10,12 @@
 namespace ugvwatch::test {
 
 inline std::size_t thread_count() {
+  // ThreadSanitizer starts a background thread of its own at the process's first pthread_create:
+  // one thread started and joined before the first count keeps it out of any difference.
+  [[maybe_unused]] static const bool runtime_threads_started = [] {
+    std::thread([] {}).join();
+    return true;
+  }();
   std::size_t n = 0;
   for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator("/proc/self/task")) ++n;
   return n;
