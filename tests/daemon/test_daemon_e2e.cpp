@@ -160,10 +160,11 @@ TEST_CASE("daemon: with tracking on, a person keeps one id over the scans and ca
   sim::SceneSimulator truth(kScene, kSeed);
   // For each simulated person: the track ids reported at their position, and how often.
   std::map<int, std::map<std::uint64_t, std::size_t>> ids_of_person;
-  std::size_t tracked = 0, untracked = 0, speed_checked = 0;
+  std::size_t detections = 0, tracked = 0, untracked = 0, speed_checked = 0;
   for (const auto& m : messages) {
     const auto* d = std::get_if<output::DetectionMessage>(&m);
     if (d == nullptr) continue;
+    ++detections;
     const auto index = std::llround(static_cast<double>(d->stamp_ns - boot_ns) / kScanPeriodNs);
     const auto scene = truth.scan_at(index * kScanPeriodNs);
     for (const auto& h : d->humans) {
@@ -193,8 +194,11 @@ TEST_CASE("daemon: with tracking on, a person keeps one id over the scans and ca
       }
     }
   }
-  INFO("tracked " << tracked << ", untracked " << untracked);
-  REQUIRE(tracked > 100);
+  INFO("tracked " << tracked << ", untracked " << untracked << " in " << detections << " detection datagrams");
+  // A person in view most of the 4 s (about 110 datagrams; a few fewer under TSan, which cannot
+  // keep 40 Hz), confirmed within a few scans and tracked in the rest.
+  REQUIRE(detections > 60);
+  REQUIRE(tracked * 10 > detections * 8);
   CHECK(untracked < tracked / 4);  // only the first scans of each track, and spurious clusters
   REQUIRE_FALSE(ids_of_person.empty());
   for (const auto& [person, ids] : ids_of_person) {
