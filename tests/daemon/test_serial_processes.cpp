@@ -4,6 +4,11 @@
 // (docs/design.md, "Serial transport").
 #include <catch2/catch.hpp>
 
+#include <fcntl.h>
+#include <sys/ioctl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <csignal>
 #include <sstream>
 #include <string>
@@ -144,6 +149,31 @@ TEST_CASE("scip-dump --laser serial://: a missing device is named, and a bad add
   testing::ChildProcess relative({UGVWATCH_CLI_PATH, "scip-dump", "--laser", "serial://ttyACM0"});
   CHECK(relative.finish(10s) == 2);
   CHECK(relative.err().find("expected serial:///dev/DEVICE") != std::string::npos);
+}
+
+TEST_CASE("scip-dump --laser serial://: a device another process holds is named as busy",
+          "[daemon][process][serial][fault]") {
+  testing::PtySimProcess sim;
+  // The other process (this test) holds the scanner open, exclusively, as a terminal program or
+  // ModemManager would.
+  const int held = ::open(sim.link().c_str(), O_RDWR | O_NOCTTY | O_CLOEXEC);
+  REQUIRE(held >= 0);
+  REQUIRE(::ioctl(held, TIOCEXCL) == 0);
+  std::vector<std::string> argv = {UGVWATCH_CLI_PATH, "scip-dump", "--laser", sim.address(), "--count", "1",
+                                   "--silence-limit", "1"};
+  if (::geteuid() == 0) {
+    // Root may open an exclusive tty anyway: the reader runs as nobody, let through the
+    // permissions (as a member of dialout would be) but not through TIOCEXCL.
+    REQUIRE(::fchmod(held, 0666) == 0);
+    argv.insert(argv.begin(), {"/usr/bin/setpriv", "--reuid=65534", "--regid=65534", "--clear-groups", "--"});
+  }
+  testing::ChildProcess dump(argv);
+  const int status = dump.finish(10s);
+  ::close(held);
+  INFO(dump.err());
+  CHECK(status == 1);
+  CHECK(dump.err().find("serial device " + sim.link()) != std::string::npos);
+  CHECK(dump.err().find("is busy: another process holds it open") != std::string::npos);
 }
 
 TEST_CASE("ugvwatchd on a pty (1024 steps, 7.5 Hz): detections at the sensor's rate, laser ok, and again after "
