@@ -161,15 +161,22 @@ TEST_CASE("scip-dump --laser serial://: a device another process holds is named 
   REQUIRE(::ioctl(held, TIOCEXCL) == 0);
   std::vector<std::string> argv = {UGVWATCH_CLI_PATH, "scip-dump", "--laser", sim.address(), "--count", "1",
                                    "--silence-limit", "1"};
+  const fs::path copy_dir = fs::temp_directory_path() / ("ugvwatch-busy-" + std::to_string(::getpid()));
   if (::geteuid() == 0) {
     // Root may open an exclusive tty anyway: the reader runs as nobody, let through the
-    // permissions (as a member of dialout would be) but not through TIOCEXCL.
+    // permissions (as a member of dialout would be) but not through TIOCEXCL; from a copy of
+    // the binary, as the build tree may lie where nobody cannot reach.
     REQUIRE(::fchmod(held, 0666) == 0);
+    fs::create_directories(copy_dir);
+    fs::permissions(copy_dir, fs::perms::owner_all | fs::perms::group_exec | fs::perms::others_exec);
+    fs::copy_file(UGVWATCH_CLI_PATH, copy_dir / "ugvwatch", fs::copy_options::overwrite_existing);
+    argv[0] = (copy_dir / "ugvwatch").string();
     argv.insert(argv.begin(), {"/usr/bin/setpriv", "--reuid=65534", "--regid=65534", "--clear-groups", "--"});
   }
   testing::ChildProcess dump(argv);
   const int status = dump.finish(10s);
   ::close(held);
+  fs::remove_all(copy_dir);
   INFO(dump.err());
   CHECK(status == 1);
   CHECK(dump.err().find("serial device " + sim.link()) != std::string::npos);
