@@ -163,7 +163,7 @@ void Pipeline::shed() {
   switch (options_.shed_policy) {
     case config::ShedPolicy::drop_oldest:
       while (sync_.waiting_scans() > 1) {
-        sync_.drop_head();
+        sync_.release_head();  // unprocessed: shed
         ++scans_shed_;
       }
       break;
@@ -259,9 +259,11 @@ void Pipeline::run() {
   } catch (...) {
     spdlog::critical("pipeline thread failed: unknown exception");
   }
-  std::lock_guard lock(idle_mutex_);
-  finished_ = true;
-  thread_done_ = true;
+  {
+    // Set under the mutex that wait_until_idle() waits with, so its wake-up is not lost.
+    std::lock_guard lock(idle_mutex_);
+    thread_done_ = true;
+  }
   idle_cv_.notify_all();
 }
 
@@ -416,7 +418,7 @@ void Pipeline::wait_until_idle() const {
   std::unique_lock lock(idle_mutex_);
   idle_cv_.wait(lock, [&] {
     const auto done = cycles_.load() + cycle_errors_.load() + scans_shed_.load() + scans_dropped_.load();
-    return done >= scans_in_.load() || finished_;
+    return done >= scans_in_.load() || thread_done_.load();
   });
 }
 

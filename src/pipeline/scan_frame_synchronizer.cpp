@@ -108,10 +108,8 @@ void ScanFrameSynchronizer::release_head() {
   discard_old_frames();
 }
 
-void ScanFrameSynchronizer::drop_head() { release_head(); }
-
 void ScanFrameSynchronizer::drop_tail() {
-  if (scans_.size() <= 1) return drop_head();
+  if (scans_.size() <= 1) return release_head();
   spare_scans_.push_back(std::move(scans_.back().scan));
   scans_.pop_back();
 }

@@ -158,7 +158,7 @@ class Pipeline {
   std::atomic<bool> running_{false};
   std::atomic<bool> camera_live_{false};
   std::atomic<bool> input_ended_{false};
-  std::atomic<bool> thread_done_{false};  // the pipeline thread has returned
+  std::atomic<bool> thread_done_{false};  // the pipeline thread has returned; set under idle_mutex_
   bool frames_to_come_ = false;           // pipeline thread only: frames may still come (drain())
 
   // Replay time frontier: the latest recorded arrival per stream.
@@ -189,7 +189,6 @@ class Pipeline {
   static constexpr std::size_t kLatencyWindow = 400;  // 10 s at 40 Hz
 
   mutable std::mutex idle_mutex_;
-  bool finished_ = false;  // guarded by idle_mutex_
   mutable std::condition_variable idle_cv_;
 };
 

@@ -62,10 +62,10 @@ class ScanFrameSynchronizer {
   };
   // The oldest scan if its pairing is settled at `now_ns`. It stays valid until release_head().
   [[nodiscard]] std::optional<Pair> ready(std::int64_t now_ns);
-  // Done with the scan ready() returned: recycles it and discards frames nobody can use any more.
+  // Done with the oldest scan, processed (the one ready() returned) or not (load shedding):
+  // recycles it and discards frames nobody can use any more.
   void release_head();
-  // Drop a waiting scan unprocessed (load shedding): the oldest, or the newest.
-  void drop_head();
+  // Drops the newest waiting scan unprocessed (load shedding); a scan alone is also the oldest.
   void drop_tail();
 
   // When the oldest scan's wait runs out; nullopt when no scan waits.
