@@ -35,18 +35,6 @@ std::string crc32_of(const fs::path& path) {
 
 const std::string kShippedConfig = (fs::path(UGVWATCH_SOURCE_DIR) / "config" / "ugvwatch.toml").string();
 
-// A 1024-step scanner of 0.35 deg (the real development recordings' kind): steps 128..895, 7.5 Hz.
-hokuyo::SensorParameters urg_1024() {
-  auto p = sim::utm30lx_ew_parameters();
-  p.model = "URG-1024-TEST";
-  p.angular_resolution = 1024;
-  p.first_step = 128;
-  p.last_step = 895;
-  p.front_step = 512;
-  p.rpm = 450;
-  p.max_range_mm = 30000;
-  return p;
-}
 
 std::unique_ptr<sim::SimulatedSensor> start_sensor(const hokuyo::SensorParameters& profile) {
   sim::SimulatedSensorOptions options;
@@ -67,7 +55,7 @@ std::unique_ptr<sim::SimulatedSensor> start_real_sensor() {
   std::vector<Scan> scans;
   for (const auto& s : file.scans) scans.push_back(s.scan);
   if (scans.empty()) return nullptr;
-  const auto profile = sim::parameters_for_scans(scans[0].geometry, scans[0].ranges_mm.size(), 7.5, "URG-1024-TEST");
+  const auto profile = sim::parameters_for_scans(scans[0].geometry, scans[0].ranges_mm.size(), 7.5, "URG-1024");
   if (!profile) return nullptr;
   sim::SimulatedSensorOptions options;
   options.sensor = *profile;
@@ -150,7 +138,7 @@ TEST_CASE("ugvwatchd streams from a 1024-step Hokuyo (PP: AMIN 128, AMAX 895) wi
   // The real recordings come from such a scanner; without them, a simulated scene as it sees it.
   auto real = start_real_sensor();
   const bool have_real = real != nullptr;
-  auto sensor = have_real ? std::move(real) : start_sensor(urg_1024());
+  auto sensor = have_real ? std::move(real) : start_sensor(sim::steps_1024_parameters());
   testing::UdpCollector alarms;
   testing::ChildProcess daemon(newcomer_command(sensor->port(), alarms.port(), {"alarm.send_empty=true"}));
   REQUIRE(daemon.started());
@@ -172,7 +160,7 @@ TEST_CASE("ugvwatchd streams from a 1024-step Hokuyo (PP: AMIN 128, AMAX 895) wi
 TEST_CASE(
     "ugvwatchd: steps outside the sensor's PP range: one clear error, laser down with the reason, alive",
     "[daemon][process][fault]") {
-  auto sensor = start_sensor(urg_1024());
+  auto sensor = start_sensor(sim::steps_1024_parameters());
   testing::UdpCollector alarms;
   testing::ChildProcess daemon(
       newcomer_command(sensor->port(), alarms.port(),

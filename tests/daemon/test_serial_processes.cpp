@@ -28,17 +28,6 @@ namespace {
 
 const std::string kShippedConfig = (fs::path(UGVWATCH_SOURCE_DIR) / "config" / "ugvwatch.toml").string();
 
-// What `--pp ARES=1024,AMIN=128,AMAX=895,AFRT=512,SCAN=<rpm>` presents.
-hokuyo::SensorParameters urg_1024(int rpm) {
-  auto p = sim::utm30lx_ew_parameters();
-  p.angular_resolution = 1024;
-  p.first_step = 128;
-  p.last_step = 895;
-  p.front_step = 512;
-  p.rpm = rpm;
-  return p;
-}
-
 std::string pp_flag(int rpm) { return "ARES=1024,AMIN=128,AMAX=895,AFRT=512,SCAN=" + std::to_string(rpm); }
 
 struct DumpedScan {
@@ -103,7 +92,7 @@ TEST_CASE("scip-dump --laser serial://LINK: 300 scans of 768 steps as sent, thro
   REQUIRE(scans.size() == 300);
 
   // Each scan's ranges are what the simulator rendered for it: its scene, seed 1, at its start.
-  const auto sensor = urg_1024(kRpm);
+  const auto sensor = sim::steps_1024_parameters(kRpm);  // what pp_flag(kRpm) presents
   sim::SceneScanSource source(sim::ScenarioKind::gym_static, 1, sensor);
   std::vector<std::uint32_t> ranges(static_cast<std::size_t>(sensor.last_step + 1));
   std::vector<std::uint32_t> intensities(ranges.size());

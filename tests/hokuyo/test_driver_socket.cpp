@@ -113,12 +113,7 @@ namespace {
 // A 1024-step Hokuyo of 0.35 deg: PP says AMIN 128, AMAX 895, 7.5 Hz.
 sim::SimulatedSensorOptions urg_1024() {
   sim::SimulatedSensorOptions o;
-  o.sensor.model = "URG-1024-TEST";
-  o.sensor.angular_resolution = 1024;
-  o.sensor.first_step = 128;
-  o.sensor.last_step = 895;
-  o.sensor.front_step = 512;
-  o.sensor.rpm = 450;
+  o.sensor = sim::steps_1024_parameters();
   return o;
 }
 }  // namespace

@@ -20,6 +20,11 @@ using InfoFields = std::vector<std::pair<std::string, std::string>>;
 // MODL UTM-30LX-EW, DMIN 23, DMAX 60000, ARES 1440, AMIN 0, AMAX 1080, AFRT 540, SCAN 2400.
 [[nodiscard]] hokuyo::SensorParameters utm30lx_ew_parameters();
 
+// The scanner of the real development recordings (docs/evaluation.md, "Real scans"): 1024 steps a
+// turn (0.35 deg), AMIN 128, AMAX 895 (768 beams over 270 deg), AFRT 512, 450 rpm (7.5 Hz) unless
+// `rpm` says otherwise; the UTM-30LX-EW's ranges.
+[[nodiscard]] hokuyo::SensorParameters steps_1024_parameters(int rpm = 450);
+
 // Throws std::invalid_argument naming the field that no sensor could report (AMIN > AMAX, ...).
 void validate(const hokuyo::SensorParameters& sensor);
 

@@ -19,6 +19,17 @@ hokuyo::SensorParameters utm30lx_ew_parameters() {
   return p;
 }
 
+hokuyo::SensorParameters steps_1024_parameters(int rpm) {
+  auto p = utm30lx_ew_parameters();
+  p.model = "URG-1024";
+  p.angular_resolution = 1024;
+  p.first_step = 128;
+  p.last_step = 895;
+  p.front_step = 512;
+  p.rpm = rpm;
+  return p;
+}
+
 void validate(const hokuyo::SensorParameters& s) {
   const auto fail = [](const std::string& what) { throw std::invalid_argument("simulated sensor: " + what); };
   if (s.model.empty() || s.model.find_first_of(";\n") != std::string::npos)
