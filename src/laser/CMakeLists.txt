@@ -5,6 +5,7 @@ ugvwatch_add_module(ugvwatch_laser
     segmentation.cpp
     basis_features.cpp
     feature_sets.cpp
+    context_features.cpp
     feature_matrix.cpp
     boosting.cpp
     calibration.cpp

@@ -18,9 +18,13 @@ constexpr std::size_t kBlockDivN = 3 * kBasisFeatureCount;
 constexpr std::size_t kBlockMulN = kBlockDivN + kScaledCount;
 constexpr std::size_t kProposedCount = kBlockMulN + kScaledCount;  // 63
 static_assert(kProposedCount == 63);
-static_assert(kProposedCount <= kMaxFeatureCount);
+// proposed_context: the proposed set, then the context features.
+constexpr std::size_t kFreeMarginIndex = kProposedCount;
+constexpr std::size_t kNearestClusterIndex = kProposedCount + 1;
+constexpr std::size_t kProposedContextCount = kProposedCount + 2;  // 65
+static_assert(kProposedContextCount <= kMaxFeatureCount);
 
-enum class Derivation { basis, div_dist, mul_dist, div_n, mul_n, dist };
+enum class Derivation { basis, div_dist, mul_dist, div_n, mul_n, dist, free_margin, nearest_cluster };
 
 struct Source {
   Derivation how;
@@ -34,6 +38,8 @@ Source source_of(FeatureSet set, std::size_t index) {
   }
   if (index < kBasisFeatureCount) return {Derivation::basis, index};
   if (set == FeatureSet::basis_dist) return {Derivation::dist, 0};
+  if (index == kFreeMarginIndex) return {Derivation::free_margin, 0};
+  if (index == kNearestClusterIndex) return {Derivation::nearest_cluster, 0};
   if (index < kBlockMulDist) return {Derivation::div_dist, index - kBlockDivDist};
   if (index < kBlockDivN) return {Derivation::mul_dist, index - kBlockMulDist};
   if (index < kBlockMulN) return {Derivation::div_n, index - kBlockDivN + 1};
@@ -50,6 +56,8 @@ std::size_t feature_count(FeatureSet set) {
       return kBasisFeatureCount + 1;
     case FeatureSet::proposed:
       return kProposedCount;
+    case FeatureSet::proposed_context:
+      return kProposedContextCount;
   }
   throw std::invalid_argument("unknown feature set " + std::to_string(static_cast<int>(set)));
 }
@@ -62,12 +70,18 @@ std::string_view to_string(FeatureSet set) {
       return "basis_dist";
     case FeatureSet::proposed:
       return "proposed";
+    case FeatureSet::proposed_context:
+      return "proposed_context";
   }
   return "unknown";
 }
 
+bool uses_context(FeatureSet set) {
+  return set == FeatureSet::proposed_context;
+}
+
 std::optional<FeatureSet> parse_feature_set(std::string_view name) {
-  for (FeatureSet s : {FeatureSet::basis, FeatureSet::basis_dist, FeatureSet::proposed}) {
+  for (FeatureSet s : {FeatureSet::basis, FeatureSet::basis_dist, FeatureSet::proposed, FeatureSet::proposed_context}) {
     if (name == to_string(s)) return s;
   }
   return std::nullopt;
@@ -89,6 +103,10 @@ std::string feature_name(FeatureSet set, std::size_t index) {
       return base + "*n";
     case Derivation::dist:
       return "dist";
+    case Derivation::free_margin:
+      return "free_margin";
+    case Derivation::nearest_cluster:
+      return "nearest_cluster";
   }
   return base;
 }
@@ -125,13 +143,15 @@ BasisMask basis_dependencies(FeatureSet set, const FeatureMask& used) {
   for (std::size_t i = 0; i < kMaxFeatureCount; ++i) {
     if (!used.test(i)) continue;
     const Source src = source_of(set, i);
-    if (src.how != Derivation::dist) needed.set(src.basis);
+    if (src.how != Derivation::dist && src.how != Derivation::free_margin &&
+        src.how != Derivation::nearest_cluster)
+      needed.set(src.basis);
   }
   return needed;
 }
 
-void expand_features(const BasisFeatures& basis, double distance_m, FeatureSet set, const FeatureMask& used,
-                     std::span<double> out) {
+void expand_features(const BasisFeatures& basis, double distance_m, const ClusterContext& context,
+                     FeatureSet set, const FeatureMask& used, std::span<double> out) {
   const std::size_t count = feature_count(set);
   if (out.size() != count) {
     throw std::invalid_argument("expand_features: output has " + std::to_string(out.size()) +
@@ -166,15 +186,41 @@ void expand_features(const BasisFeatures& basis, double distance_m, FeatureSet s
       case Derivation::dist:
         out[i] = dist;
         break;
+      case Derivation::free_margin:
+        out[i] = context.free_margin_m;
+        break;
+      case Derivation::nearest_cluster:
+        out[i] = context.nearest_cluster_m;
+        break;
     }
   }
 }
 
-std::vector<double> compute_features(const Cluster& cluster, FeatureSet set) {
+namespace {
+void require_no_context(FeatureSet set, const char* what) {
+  if (uses_context(set)) {
+    throw std::invalid_argument(std::string(what) + ": the '" + std::string(to_string(set)) +
+                                "' set needs the cluster's context (ClusterContext)");
+  }
+}
+}  // namespace
+
+void expand_features(const BasisFeatures& basis, double distance_m, FeatureSet set, const FeatureMask& used,
+                     std::span<double> out) {
+  require_no_context(set, "expand_features");
+  expand_features(basis, distance_m, ClusterContext{}, set, used, out);
+}
+
+std::vector<double> compute_features(const Cluster& cluster, const ClusterContext& context, FeatureSet set) {
   FeatureExtractor extractor(set);
   std::vector<double> out(extractor.size());
-  extractor.compute(cluster, out);
+  extractor.compute(cluster, context, out);
   return out;
+}
+
+std::vector<double> compute_features(const Cluster& cluster, FeatureSet set) {
+  require_no_context(set, "compute_features");
+  return compute_features(cluster, ClusterContext{}, set);
 }
 
 FeatureExtractor::FeatureExtractor(FeatureSet set) : FeatureExtractor(set, FeatureMask::all(set)) {}
@@ -182,9 +228,14 @@ FeatureExtractor::FeatureExtractor(FeatureSet set) : FeatureExtractor(set, Featu
 FeatureExtractor::FeatureExtractor(FeatureSet set, FeatureMask used)
     : set_(set), used_(used), basis_needed_(basis_dependencies(set, used)) {}
 
-void FeatureExtractor::compute(const Cluster& cluster, std::span<double> out) {
+void FeatureExtractor::compute(const Cluster& cluster, const ClusterContext& context, std::span<double> out) {
   const BasisFeatures basis = detail::compute_basis_features(cluster.points, basis_needed_, scratch_);
-  expand_features(basis, cluster.range_m, set_, used_, out);
+  expand_features(basis, cluster.range_m, context, set_, used_, out);
+}
+
+void FeatureExtractor::compute(const Cluster& cluster, std::span<double> out) {
+  require_no_context(set_, "FeatureExtractor::compute");
+  compute(cluster, ClusterContext{}, out);
 }
 
 }  // namespace ugvwatch::laser

@@ -2,6 +2,7 @@ ugvwatch_test(test_laser
   SOURCES
     test_points.cpp
     test_features.cpp
+    test_context_features.cpp
     test_segmentation.cpp
     test_boosting.cpp
     test_calibration.cpp

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "ugvwatch/laser/cluster.hpp"
+#include "ugvwatch/laser/context_features.hpp"
 #include "ugvwatch/laser/points.hpp"
 
 namespace ugvwatch::laser {
@@ -53,7 +54,11 @@ enum class FeatureSet : std::uint8_t {
   basis,       // 13: Table 1
   basis_dist,  // 14: Table 1 + distance of the centroid from the sensor
   proposed,    // 63: the paper's section 4.2 set
+  proposed_context,  // 65: proposed + the two context features (context_features.hpp)
 };
+
+// Whether the set has columns computed from the cluster's context in its scan (ClusterContext).
+[[nodiscard]] bool uses_context(FeatureSet set);
 
 [[nodiscard]] std::size_t feature_count(FeatureSet set);
 [[nodiscard]] std::string_view to_string(FeatureSet set);
@@ -61,7 +66,7 @@ enum class FeatureSet : std::uint8_t {
 // A readable name such as "width", "width/dist", "width*n"; throws std::out_of_range.
 [[nodiscard]] std::string feature_name(FeatureSet set, std::size_t index);
 
-inline constexpr std::size_t kMaxFeatureCount = 64;
+inline constexpr std::size_t kMaxFeatureCount = 128;
 
 // A set of feature indices of one feature set.
 class FeatureMask {
@@ -88,13 +93,18 @@ class FeatureMask {
 // Distances below this count as this, so that "feature / distance" stays finite.
 inline constexpr double kMinFeatureDistanceM = 1e-3;
 
-// Builds the feature vector of `set` from basis values and the centroid distance. Entries not in
-// `used` are NaN, so that reading one by mistake cannot pass unnoticed. out.size() must be
-// feature_count(set).
+// Builds the feature vector of `set` from basis values, the centroid distance and the cluster's
+// context. Entries not in `used` are NaN, so that reading one by mistake cannot pass unnoticed.
+// out.size() must be feature_count(set).
+void expand_features(const BasisFeatures& basis, double distance_m, const ClusterContext& context,
+                     FeatureSet set, const FeatureMask& used, std::span<double> out);
+// Same for a set without context columns; throws std::invalid_argument for one with them.
 void expand_features(const BasisFeatures& basis, double distance_m, FeatureSet set, const FeatureMask& used,
                      std::span<double> out);
 
-// All features of `set` for one cluster.
+// All features of `set` for one cluster (the second throws for a set with context columns).
+[[nodiscard]] std::vector<double> compute_features(const Cluster& cluster, const ClusterContext& context,
+                                                   FeatureSet set);
 [[nodiscard]] std::vector<double> compute_features(const Cluster& cluster, FeatureSet set);
 
 // Computes only what a trained model reads: the basis features its used features depend on.
@@ -106,7 +116,9 @@ class FeatureExtractor {
 
   [[nodiscard]] FeatureSet feature_set() const { return set_; }
   [[nodiscard]] std::size_t size() const { return feature_count(set_); }
-  // out.size() must be size(); entries outside the mask are NaN.
+  // out.size() must be size(); entries outside the mask are NaN. The second throws
+  // std::invalid_argument for a set with context columns.
+  void compute(const Cluster& cluster, const ClusterContext& context, std::span<double> out);
   void compute(const Cluster& cluster, std::span<double> out);
 
  private:
