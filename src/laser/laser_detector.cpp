@@ -29,13 +29,21 @@ void LaserDetector::detect(const Scan& scan, std::vector<LaserDetection>& out) {
       d.cluster.indices.reserve(prepared_beams_);
       d.cluster.points.reserve(prepared_beams_);
     });
+    contexts_.reserve(most);
   }
+  // The context needs every cluster of the scan, so it is computed once for all of them.
+  const bool context = uses_context(extractor_.feature_set());
+  if (context) compute_context_features(scan, clusters_, contexts_);
   resize_keeping_storage(out, clusters_.size(), spare_detections_);
   for (std::size_t i = 0; i < clusters_.size(); ++i) {
     // A copy into storage made for the largest cluster: no allocation (a swap would move the
     // segmenter's storage here and leave it to grow again).
     out[i].cluster = clusters_[i];
-    extractor_.compute(out[i].cluster, features_);
+    if (context) {
+      extractor_.compute(out[i].cluster, contexts_[i], features_);
+    } else {
+      extractor_.compute(out[i].cluster, features_);
+    }
     out[i].score = model_.score(features_);
     out[i].probability = model_.platt().probability(out[i].score);
   }

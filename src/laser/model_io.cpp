@@ -1,6 +1,6 @@
 // Model file format (docs/laser.md):
 //   ugvwatch-laser-model 1
-//   feature_set <basis|basis_dist|proposed>
+//   feature_set <basis|basis_dist|proposed|proposed_context>
 //   rounds <T>
 //   platt_a <A>
 //   platt_b <B>

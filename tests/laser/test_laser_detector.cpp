@@ -14,14 +14,17 @@ namespace {
 
 // Training clusters from single-object scenes: people (two legs, varying gap, range, bearing) and
 // things that are not people (walls, poles, boxes' corners).
-Model train_on_synthetic_scenes() {
+Model train_on_synthetic_scenes(FeatureSet set = FeatureSet::proposed) {
   Random rng(31);
   Segmenter segmenter;
-  FeatureMatrix x(feature_count(FeatureSet::proposed));
+  FeatureMatrix x(feature_count(set));
   std::vector<int> y;
   const auto add_clusters = [&](const Scene& scene, int label) {
-    for (const Cluster& c : segmenter.segment(scene.cast().scan)) {
-      x.append_row(compute_features(c, FeatureSet::proposed));
+    const Scan scan = scene.cast().scan;
+    const auto clusters = segmenter.segment(scan);
+    const auto contexts = compute_context_features(scan, clusters);
+    for (std::size_t i = 0; i < clusters.size(); ++i) {
+      x.append_row(compute_features(clusters[i], contexts[i], set));
       y.push_back(label);
     }
   };
@@ -52,7 +55,9 @@ Model train_on_synthetic_scenes() {
     }
     add_clusters(other, -1);
   }
-  return train_model(x, y);
+  TrainingParams params;
+  params.feature_set = set;
+  return train_model(x, y, params);
 }
 
 }  // namespace
@@ -86,6 +91,37 @@ TEST_CASE("laser: the detector scores a person above a wall and a pole in one sc
   // A second scan into the same output gives the same answer.
   std::vector<LaserDetection> reused;
   detector.detect(cast.scan, reused);
+  detector.detect(cast.scan, reused);
+  REQUIRE(reused.size() == detections.size());
+  for (std::size_t i = 0; i < reused.size(); ++i) CHECK(reused[i].score == detections[i].score);
+}
+
+TEST_CASE("laser: a detector whose model reads the context computes it over all clusters of the scan",
+          "[laser][detector][context]") {
+  const Model model = train_on_synthetic_scenes(FeatureSet::proposed_context);
+  REQUIRE(model.feature_set() == FeatureSet::proposed_context);
+  LaserDetector detector(model);
+  Scene scene;
+  add_person(scene, 4.0, 0.2, 0.15);
+  scene.add(Wall{-2.0, 5.0, 6.0, 5.0});
+  scene.add(Circle{3.0, -2.0, 0.4});
+  const auto cast = scene.cast();
+  const auto detections = detector.detect(cast.scan);
+  std::vector<Cluster> clusters;
+  for (const auto& d : detections) clusters.push_back(d.cluster);
+  REQUIRE(clusters.size() == 3);
+  const auto contexts = compute_context_features(cast.scan, clusters);
+  for (std::size_t i = 0; i < detections.size(); ++i) {
+    CHECK(detections[i].score ==
+          Approx(model.score(compute_features(clusters[i], contexts[i], FeatureSet::proposed_context))));
+  }
+  // A scan with fewer clusters into the same output, then the first again: the same answers.
+  std::vector<LaserDetection> reused;
+  detector.detect(cast.scan, reused);
+  Scene alone;
+  alone.add(Circle{2.0, 0.0, 0.3});
+  detector.detect(alone.cast().scan, reused);
+  REQUIRE(reused.size() == 1);
   detector.detect(cast.scan, reused);
   REQUIRE(reused.size() == detections.size());
   for (std::size_t i = 0; i < reused.size(); ++i) CHECK(reused[i].score == detections[i].score);

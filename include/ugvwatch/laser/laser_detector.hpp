@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "ugvwatch/laser/cluster.hpp"
+#include "ugvwatch/laser/context_features.hpp"
 #include "ugvwatch/laser/features.hpp"
 #include "ugvwatch/laser/model.hpp"
 #include "ugvwatch/laser/segmentation.hpp"
@@ -34,6 +35,7 @@ class LaserDetector {
   Segmenter segmenter_;
   FeatureExtractor extractor_;
   std::vector<Cluster> clusters_;
+  std::vector<ClusterContext> contexts_;  // of clusters_, when the model's set reads the context
   std::vector<LaserDetection> spare_detections_;  // storage of detections a scan had fewer of
   std::size_t prepared_beams_ = 0;                // the scan size the storage was made for
   std::vector<double> features_;
