@@ -216,7 +216,8 @@ std::optional<ev::SiteNegatives> load_site_negatives(const std::string& dir, con
   const std::size_t step = std::max<std::size_t>(1, all.size() / kSiteScans);
   for (std::size_t i = 0; i < mined.negatives.size(); ++i) {
     if (mined.negatives.origins()[i].scan % step != 0) continue;
-    kept.negatives.add(mined.negatives.basis(i), mined.negatives.distance_m(i), -1, mined.negatives.origins()[i]);
+    kept.negatives.add(mined.negatives.basis(i), mined.negatives.distance_m(i), mined.negatives.context(i), -1,
+                       mined.negatives.origins()[i]);
   }
   progress(fmt::format("site {}: {} scans, {} clusters: {} fixed clutter ({} kept as negatives, every {} scan), {} "
                        "left out because they moved or were seldom there",
@@ -314,7 +315,7 @@ int run(const Options& o) {
   const auto feature_set = laser::parse_feature_set(o.feature_set);
   if (!feature_set) {
     std::cerr << "ugvwatch train-laser: --feature-set: unknown set '" << o.feature_set
-              << "' (basis, basis_dist, proposed)\n";
+              << "' (basis, basis_dist, proposed, proposed_context)\n";
     return 2;
   }
   if (!o.recording.empty() && o.labels.empty()) {
@@ -423,7 +424,7 @@ Runner add_train_laser(CLI::App& app) {
       ->delimiter(',')
       ->check(CLI::Range(256, 8192))
       ->capture_default_str();
-  sub->add_option("--feature-set", o->feature_set, "basis, basis_dist or proposed")->capture_default_str();
+  sub->add_option("--feature-set", o->feature_set, "basis, basis_dist, proposed or proposed_context (proposed + the cluster's context in its scan)")->capture_default_str();
   sub->add_option("--rounds", o->rounds, "boosting rounds T")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();

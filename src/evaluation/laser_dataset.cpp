@@ -100,11 +100,13 @@ std::string ScenarioRun::describe() const {
                      variation.describe());
 }
 
-void LaserDataset::add(const laser::BasisFeatures& basis, double distance_m, int label, SampleOrigin origin) {
+void LaserDataset::add(const laser::BasisFeatures& basis, double distance_m, const laser::ClusterContext& context,
+                       int label, SampleOrigin origin) {
   if (label != 1 && label != -1)
     throw std::invalid_argument(fmt::format("laser dataset: label {} is not +1 or -1", label));
   basis_.push_back(basis);
   distance_.push_back(distance_m);
+  context_.push_back(context);
   labels_.push_back(label);
   origins_.push_back(origin);
 }
@@ -112,6 +114,7 @@ void LaserDataset::add(const laser::BasisFeatures& basis, double distance_m, int
 void LaserDataset::append(const LaserDataset& other, std::uint32_t run_offset) {
   basis_.insert(basis_.end(), other.basis_.begin(), other.basis_.end());
   distance_.insert(distance_.end(), other.distance_.begin(), other.distance_.end());
+  context_.insert(context_.end(), other.context_.begin(), other.context_.end());
   labels_.insert(labels_.end(), other.labels_.begin(), other.labels_.end());
   for (SampleOrigin o : other.origins_) origins_.push_back({o.run + run_offset, o.scan});
   scans_ += other.scans_;
@@ -127,7 +130,7 @@ laser::FeatureMatrix LaserDataset::features(laser::FeatureSet set) const {
   const auto mask = laser::FeatureMask::all(set);
   laser::FeatureMatrix out(size(), laser::feature_count(set));
   for (std::size_t i = 0; i < size(); ++i)
-    laser::expand_features(basis_[i], distance_[i], set, mask, out.row(i));
+    laser::expand_features(basis_[i], distance_[i], context_[i], set, mask, out.row(i));
   return out;
 }
 
@@ -136,6 +139,7 @@ LaserDataset build_simulated_dataset(std::span<const ScenarioRun> runs,
                                      const ProgressFn& progress) {
   laser::Segmenter segmenter(segmentation);
   std::vector<laser::Cluster> clusters;
+  std::vector<laser::ClusterContext> contexts;
   std::vector<double> scratch;
   LaserDataset out;
   for (std::size_t r = 0; r < runs.size(); ++r) {
@@ -154,11 +158,13 @@ LaserDataset build_simulated_dataset(std::span<const ScenarioRun> runs,
       sim::SimulatedScan scan = simulator.scan_at(t_ns);
       apply_self_hits(self_hits, scan, sim::mix64(run.seed ^ static_cast<std::uint64_t>(t_ns)));
       segmenter.segment(scan.scan, clusters);
-      for (const laser::Cluster& c : clusters) {
+      laser::compute_context_features(scan.scan, clusters, contexts);
+      for (std::size_t i = 0; i < clusters.size(); ++i) {
+        const laser::Cluster& c = clusters[i];
         const bool human = sim::label_cluster(scan, c.indices).is_human;
         humans += human ? 1 : 0;
         out.add(laser::detail::compute_basis_features(c.points, laser::BasisMask{}.set(), scratch), c.range_m,
-                human ? 1 : -1, {static_cast<std::uint32_t>(r), static_cast<std::uint32_t>(s)});
+                contexts[i], human ? 1 : -1, {static_cast<std::uint32_t>(r), static_cast<std::uint32_t>(s)});
       }
     }
     out.add_scans(run.scans);

@@ -30,6 +30,8 @@ std::string paper_column_name(laser::FeatureSet set) {
       return "Basis + DIST";
     case laser::FeatureSet::proposed:
       return "Proposed";
+    case laser::FeatureSet::proposed_context:
+      return "Proposed + context";
   }
   return std::string(laser::to_string(set));
 }

@@ -13,6 +13,7 @@ LaserDataset dataset_from_recording(const LabelledRecording& recording,
                                     double match_radius_m) {
   laser::Segmenter segmenter(segmentation);
   std::vector<laser::Cluster> clusters;
+  std::vector<laser::ClusterContext> contexts;
   std::vector<double> scratch;
   LaserDataset out;
   for (std::size_t s = 0; s < recording.scans.size(); ++s) {
@@ -21,11 +22,13 @@ LaserDataset dataset_from_recording(const LabelledRecording& recording,
     if (labels == nullptr) continue;
     out.add_scans(1);
     segmenter.segment(scan, clusters);
-    for (const laser::Cluster& c : clusters) {
+    laser::compute_context_features(scan, clusters, contexts);
+    for (std::size_t i = 0; i < clusters.size(); ++i) {
+      const laser::Cluster& c = clusters[i];
       const ClusterLabel label = label_cluster(c, *labels, match_radius_m);
       if (label == ClusterLabel::unknown) continue;
       out.add(laser::detail::compute_basis_features(c.points, laser::BasisMask{}.set(), scratch), c.range_m,
-              label == ClusterLabel::human ? 1 : -1, {run, static_cast<std::uint32_t>(s)});
+              contexts[i], label == ClusterLabel::human ? 1 : -1, {run, static_cast<std::uint32_t>(s)});
     }
   }
   return out;

@@ -48,6 +48,7 @@ RealCorpusRecording segment_recording(const RealScanFile& file, bool people, con
   out.people = people;
   laser::Segmenter segmenter(segmentation);
   std::vector<laser::Cluster> clusters;
+  std::vector<laser::ClusterContext> contexts;
   std::vector<double> scratch;
   for (const RealScan& real : file.scans) {
     if (people && !real.legs) continue;
@@ -60,10 +61,13 @@ RealCorpusRecording segment_recording(const RealScanFile& file, bool people, con
       scan.legs = labels.humans;
     }
     segmenter.segment(real.scan, clusters);
-    for (const laser::Cluster& c : clusters) {
+    laser::compute_context_features(real.scan, clusters, contexts);
+    for (std::size_t i = 0; i < clusters.size(); ++i) {
+      const laser::Cluster& c = clusters[i];
       RealClusterSample sample;
       sample.basis = laser::detail::compute_basis_features(c.points, laser::BasisMask{}.set(), scratch);
       sample.distance_m = c.range_m;
+      sample.context = contexts[i];
       sample.centroid = c.centroid;
       sample.in_arc = people && o.arc.contains(c.centroid);
       if (!people) {
@@ -168,7 +172,7 @@ LaserDataset real_training_set(const RealCorpus& corpus, const BlockFilter& bloc
       out.add_scans(1);
       for (const auto& c : scan.clusters) {
         if (c.label == 0) continue;
-        out.add(c.basis, c.distance_m, c.label,
+        out.add(c.basis, c.distance_m, c.context, c.label,
                 {first_run + static_cast<std::uint32_t>(r), static_cast<std::uint32_t>(s)});
       }
     }
@@ -249,7 +253,7 @@ ScanLevelScores score_corpus(const RealCorpus& corpus, const BlockFilter& blocks
       if (!blocks.takes(scan.block)) continue;
       p.clear();
       for (const auto& c : scan.clusters) {
-        laser::expand_features(c.basis, c.distance_m, set, model.used_features(), features);
+        laser::expand_features(c.basis, c.distance_m, c.context, set, model.used_features(), features);
         p.push_back(model.probability(features));
       }
       if (!rec.people) {

@@ -20,7 +20,8 @@ LaserDataset combined(const LaserDataset& simulated, const LaserDataset& real, d
     const double step = std::max(1.0, static_cast<double>(simulated.size()) / wanted);
     for (double x = 0.0; x < static_cast<double>(simulated.size()); x += step) {
       const auto i = static_cast<std::size_t>(x);
-      out.add(simulated.basis(i), simulated.distance_m(i), simulated.labels()[i], simulated.origins()[i]);
+      out.add(simulated.basis(i), simulated.distance_m(i), simulated.context(i), simulated.labels()[i],
+              simulated.origins()[i]);
     }
   }
   out.append(real, 1u << 20);  // runs of the real part apart from the simulated ones

@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include "ugvwatch/laser/context_features.hpp"
 #include "ugvwatch/laser/features.hpp"
 
 namespace ugvwatch::evaluation {
@@ -13,19 +14,23 @@ SiteNegatives mine_site_negatives(std::span<const Scan> scans, const laser::Segm
   SiteNegatives out;
   laser::Segmenter segmenter(segmentation);
   std::vector<laser::Cluster> clusters;
+  std::vector<laser::ClusterContext> contexts;
   std::vector<double> scratch;
   for (std::size_t s = 0; s < scans.size(); ++s) {
     segmenter.segment(scans[s], clusters);
+    // Every cluster of the scan, static or not, is context for the others.
+    laser::compute_context_features(scans[s], clusters, contexts);
     ++out.scans;
     out.negatives.add_scans(1);
-    for (const laser::Cluster& c : clusters) {
+    for (std::size_t i = 0; i < clusters.size(); ++i) {
+      const laser::Cluster& c = clusters[i];
       ++out.clusters;
       if (!map.is_static(c)) {
         ++out.left_out;
         continue;
       }
       out.negatives.add(laser::detail::compute_basis_features(c.points, laser::BasisMask{}.set(), scratch),
-                        c.range_m, -1, {run, static_cast<std::uint32_t>(s)});
+                        c.range_m, contexts[i], -1, {run, static_cast<std::uint32_t>(s)});
     }
   }
   return out;

@@ -125,6 +125,14 @@ TEST_CASE("real corpus: legs are people, fixed clutter outside the arc is mined,
   }
   CHECK(people == 40);
   CHECK(clutter == 40);
+  // A leg at 2 m stands about 2 m in front of the 4 m wall: 4 m minus the range of its grazing
+  // edge readings, a little under 2 m.
+  for (const auto& scan : walk.scans)
+    for (const auto& c : scan.clusters)
+      if (c.label == 1) {
+        CHECK(c.context.free_margin_m > 1.95);
+        CHECK(c.context.free_margin_m <= ugvwatch::laser::kMaxFreeMarginM);
+      }
   CHECK(walk.mined_static >= 40);
   for (const auto& scan : neg.scans)
     for (const auto& c : scan.clusters) CHECK(c.label == -1);
@@ -134,6 +142,17 @@ TEST_CASE("real corpus: legs are people, fixed clutter outside the arc is mined,
   const auto without_first = ev::real_training_set(corpus, ev::BlockFilter::all_but({0}));
   CHECK(without_first.size() < all.size());
   CHECK(without_first.scans() == all.scans() - 10 - 5);
+  std::size_t i = 0;
+  for (const auto& rec : corpus.recordings)
+    for (const auto& scan : rec.scans)
+      for (const auto& c : scan.clusters) {
+        if (c.label == 0) continue;
+        REQUIRE(i < all.size());
+        CHECK(all.context(i) == c.context);
+        CHECK(all.distance_m(i) == c.distance_m);
+        ++i;
+      }
+  CHECK(i == all.size());
 }
 
 TEST_CASE("scan-level scores: legs found within 0.5 m, false humans per empty scan, the threshold for a rate",
@@ -210,11 +229,19 @@ TEST_CASE("site negatives: fixed clutter of an empty minute is mined, someone wa
   CHECK(site.scans == 50);
   CHECK(site.negatives.size() + site.left_out == site.clusters);
   CHECK(site.left_out >= 40);  // the walker, in (nearly) every scan
-  std::size_t posts = 0;
+  std::size_t posts = 0, free = 0;
   for (std::size_t i = 0; i < site.negatives.size(); ++i) {
     CHECK(site.negatives.labels()[i] == -1);
     CHECK(site.negatives.origins()[i].run == 7);
-    if (std::abs(site.negatives.distance_m(i) - std::hypot(1.5, 1.0)) < 0.1) ++posts;
+    if (std::abs(site.negatives.distance_m(i) - std::hypot(1.5, 1.0)) < 0.1) {
+      ++posts;
+      // The post stands 2.2 m in front of the wall (the margin's cap), and still in front of the
+      // walker when the walker passes just behind it.
+      const double margin = site.negatives.context(i).free_margin_m;
+      CHECK(margin > 0.5);
+      if (margin == ugvwatch::laser::kMaxFreeMarginM) ++free;
+    }
   }
   CHECK(posts == 50);
+  CHECK(free >= 45);
 }

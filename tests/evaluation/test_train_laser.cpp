@@ -37,6 +37,27 @@ TEST_CASE("train-laser: a tiny run writes a model that loads and scores", "[eval
   CHECK(ev::train_laser(plan).model == result.model);
 }
 
+TEST_CASE("train-laser: a proposed_context model round-trips through its file", "[evaluation][train]") {
+  const TempDir dir;
+  ev::LaserTrainingPlan plan;
+  plan.runs = {{"walls_and_cylinders", 5, 30, 4, {}}};
+  plan.boosting.rounds = 8;
+  plan.compare_feature_sets = false;
+  plan.feature_set = laser::FeatureSet::proposed_context;
+  const ev::LaserTrainingResult result = ev::train_laser(plan);
+  CHECK(result.model.feature_set() == laser::FeatureSet::proposed_context);
+  const auto path = dir.path() / "model.txt";
+  laser::save_model(path, result.model);
+  const laser::Model loaded = laser::load_model(path);
+  CHECK(loaded == result.model);
+  const laser::FeatureMatrix x = result.data.features(loaded.feature_set());
+  REQUIRE(x.cols() == 65);
+  std::size_t right = 0;
+  for (std::size_t i = 0; i < x.rows(); ++i)
+    right += (loaded.score(x.row(i)) > 0) == (result.data.labels()[i] > 0);
+  CHECK(right * 2 > x.rows());
+}
+
 TEST_CASE("train-laser: bad plans are named errors", "[evaluation][train]") {
   ev::LaserTrainingPlan plan;
   CHECK_THROWS_WITH(ev::train_laser(plan), Catch::Contains("nothing to train on"));

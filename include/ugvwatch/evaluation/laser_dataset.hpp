@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "ugvwatch/evaluation/progress.hpp"
+#include "ugvwatch/laser/context_features.hpp"
 #include "ugvwatch/laser/feature_matrix.hpp"
 #include "ugvwatch/laser/features.hpp"
 #include "ugvwatch/laser/segmentation.hpp"
@@ -58,13 +59,14 @@ struct SampleOrigin {
   friend bool operator==(const SampleOrigin&, const SampleOrigin&) = default;
 };
 
-// Clusters with their basis features and centroid distance (from which every feature set is derived
-// without segmenting again), their labels (+1 human, -1 not) and origins.
+// Clusters with their basis features, centroid distance and context in their scan (from which every
+// feature set is derived without segmenting again), their labels (+1 human, -1 not) and origins.
 class LaserDataset {
  public:
   LaserDataset() = default;
 
-  void add(const laser::BasisFeatures& basis, double distance_m, int label, SampleOrigin origin);
+  void add(const laser::BasisFeatures& basis, double distance_m, const laser::ClusterContext& context, int label,
+           SampleOrigin origin);
   // Appends every sample of `other`; its run numbers are shifted by `run_offset`.
   void append(const LaserDataset& other, std::uint32_t run_offset = 0);
   void add_scans(std::size_t count) { scans_ += count; }
@@ -76,6 +78,7 @@ class LaserDataset {
   [[nodiscard]] std::span<const SampleOrigin> origins() const { return origins_; }
   [[nodiscard]] const laser::BasisFeatures& basis(std::size_t i) const { return basis_[i]; }
   [[nodiscard]] double distance_m(std::size_t i) const { return distance_[i]; }
+  [[nodiscard]] const laser::ClusterContext& context(std::size_t i) const { return context_[i]; }
 
   // The feature matrix of `set`, one row per sample, as LaserDetector computes it.
   [[nodiscard]] laser::FeatureMatrix features(laser::FeatureSet set) const;
@@ -83,13 +86,14 @@ class LaserDataset {
  private:
   std::vector<laser::BasisFeatures> basis_;
   std::vector<double> distance_;
+  std::vector<laser::ClusterContext> context_;
   std::vector<int> labels_;
   std::vector<SampleOrigin> origins_;
   std::size_t scans_ = 0;
 };
 
 // Renders each run (seeded, so the same runs give the same data set), segments every scan with
-// `segmentation`, labels each cluster with sim::label_cluster and records its features. Throws
+// `segmentation`, labels each cluster with sim::label_cluster and records its features and context. Throws
 // std::invalid_argument for a run with zero scans or stride, an unknown scene or an invalid variation.
 [[nodiscard]] LaserDataset build_simulated_dataset(std::span<const ScenarioRun> runs,
                                                    const laser::SegmentationParams& segmentation,

@@ -22,6 +22,7 @@
 #include "ugvwatch/evaluation/metrics.hpp"
 #include "ugvwatch/evaluation/progress.hpp"
 #include "ugvwatch/evaluation/static_clutter.hpp"
+#include "ugvwatch/laser/context_features.hpp"
 #include "ugvwatch/laser/features.hpp"
 #include "ugvwatch/laser/model.hpp"
 #include "ugvwatch/laser/segmentation.hpp"
@@ -35,6 +36,7 @@ inline constexpr double kFoundRadiusM = 0.5;
 struct RealClusterSample {
   laser::BasisFeatures basis{};
   double distance_m = 0.0;
+  laser::ClusterContext context;  // among all clusters of its scan, labelled or not
   laser::Point2 centroid;
   int label = 0;        // +1 person, -1 not a person, 0 unknown (never trained on)
   bool in_arc = false;  // in the people-only arc of a recording with people
