@@ -43,10 +43,11 @@ struct EnumNames<PixelFormat> {
 
 template <>
 struct EnumNames<LaserFeatureSet> {
-  static constexpr std::array<std::pair<LaserFeatureSet, std::string_view>, 3> entries{{
+  static constexpr std::array<std::pair<LaserFeatureSet, std::string_view>, 4> entries{{
       {LaserFeatureSet::basis, "basis"},
       {LaserFeatureSet::basis_dist, "basis_dist"},
       {LaserFeatureSet::proposed, "proposed"},
+      {LaserFeatureSet::proposed_context, "proposed_context"},
   }};
 };
 

@@ -25,6 +25,8 @@ laser::FeatureSet feature_set_of(config::LaserFeatureSet set) {
       return laser::FeatureSet::basis_dist;
     case config::LaserFeatureSet::proposed:
       return laser::FeatureSet::proposed;
+    case config::LaserFeatureSet::proposed_context:
+      return laser::FeatureSet::proposed_context;
   }
   return laser::FeatureSet::proposed;
 }

@@ -105,7 +105,7 @@ struct SegmentationSettings {
   friend bool operator==(const SegmentationSettings&, const SegmentationSettings&) = default;
 };
 
-enum class LaserFeatureSet { basis, basis_dist, proposed };
+enum class LaserFeatureSet { basis, basis_dist, proposed, proposed_context };
 
 struct LaserModelSettings {
   // Unset: the installed model, looked for beside the executable (docs/configuration.md).
