@@ -14,10 +14,14 @@
 #include <array>
 #include <atomic>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <new>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "daemon_rig.hpp"
 #include "support/sim_process.hpp"
@@ -164,12 +168,12 @@ class QuietReceiver {
   std::thread thread_;
 };
 
-}  // namespace
-
-TEST_CASE("daemon: 1000 laser-only cycles after warm-up allocate nothing, on any thread", "[daemon][memory]") {
+// 1000 laser-only cycles after warm-up, counted; `extra` adds configuration overrides.
+void check_no_allocations(std::vector<std::string> extra = {}) {
   testing::SimProcess sensor({}, 90);
   QuietReceiver alarms;
-  auto config = testing::daemon_config(sensor.port(), alarms.port(), {"alarm.send_empty=true"});
+  extra.push_back("alarm.send_empty=true");
+  auto config = testing::daemon_config(sensor.port(), alarms.port(), extra);
   testing::DaemonThread daemon({}, config);
   // A backtrace loads its unwinder once, allocating: not inside the measurement.
   std::array<void*, 4> warm{};
@@ -196,4 +200,31 @@ TEST_CASE("daemon: 1000 laser-only cycles after warm-up allocate nothing, on any
   CHECK(datagrams >= 1000);  // every cycle sent (send_empty), and the heartbeats beside them
   INFO(describe_sites());
   CHECK(g_allocations.load() == 0);
+}
+
+}  // namespace
+
+TEST_CASE("daemon: 1000 laser-only cycles after warm-up allocate nothing, on any thread", "[daemon][memory]") {
+  check_no_allocations();
+}
+
+TEST_CASE("daemon: a model that reads the clusters' context allocates nothing per cycle either", "[daemon][memory]") {
+  // A small proposed_context model: its trees read both context features and two shape features,
+  // so the detector computes the context of every cluster of every scan.
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("ugvwatch-context-model-" + std::to_string(::getpid()) + ".txt");
+  {
+    std::ofstream model(path);
+    model << "ugvwatch-laser-model 1\n"
+             "feature_set proposed_context\n"
+             "rounds 3\n"
+             "platt_a -1.5\n"
+             "platt_b 0\n"
+             "used_features 3 16 63 64\n"
+             "weak split 63 0.5 leaf -0.5 split 64 0.6 leaf 0.7 leaf -0.2\n"
+             "weak split 3 0.3 leaf 0.4 leaf -0.6\n"
+             "weak split 16 0.05 split 64 1.5 leaf 0.3 leaf -0.1 leaf -0.4\n";
+  }
+  check_no_allocations({"laser_model.path=\"" + path.string() + "\""});
+  std::filesystem::remove(path);
 }
