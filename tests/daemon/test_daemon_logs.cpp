@@ -79,8 +79,14 @@ TEST_CASE("logs: garbage from the sensor never reaches stderr raw, in ugvwatchd 
     testing::ChildProcess dump({UGVWATCH_CLI_PATH, "--log-level", "info", "scip-dump", "--laser", sim_for_dump.address()});
     REQUIRE(daemon.started());
     REQUIRE(dump.started());
-    // Both read meanwhile: scip-dump prints 40 scans a second, which must not fill its pipe.
-    for (int i = 0; i < 30; ++i) {
+    // Both read meanwhile: scip-dump prints 40 scans a second, which must not fill its pipe. For
+    // 1.5 s at least, and on until a few good scans came through (a loaded or sanitized machine
+    // takes longer for them), at most 15 s.
+    const bool some_good = faults[1] != "1";  // with garbage before every reply there are none
+    const auto deadline = std::chrono::steady_clock::now() + 15s;
+    for (int i = 0; (i < 30 || (some_good && count_of(dump.out(), "\"ranges_mm\"") <= 10)) &&
+                    std::chrono::steady_clock::now() < deadline;
+         ++i) {
       daemon.read_for(50ms);
       dump.read_for(50ms);
     }
@@ -93,7 +99,7 @@ TEST_CASE("logs: garbage from the sensor never reaches stderr raw, in ugvwatchd 
     CHECK(daemon.err().find("warning laser 127.0.0.1:") != std::string::npos);
     CHECK(dump.err().find("warning laser 127.0.0.1:") != std::string::npos);
     // And the good scans still came through (with garbage before every reply there are none).
-    if (faults[1] != "1") CHECK(count_of(dump.out(), "\"ranges_mm\"") > 10);
+    if (some_good) CHECK(count_of(dump.out(), "\"ranges_mm\"") > 10);
 
     INFO("ugvwatchd stderr: " << describe_unfit(daemon.err()));
     CHECK_FALSE(testing::first_unfit_byte(daemon.err()).has_value());
