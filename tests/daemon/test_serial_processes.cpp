@@ -28,7 +28,13 @@ namespace {
 
 const std::string kShippedConfig = (fs::path(UGVWATCH_SOURCE_DIR) / "config" / "ugvwatch.toml").string();
 
-std::string pp_flag(int rpm) { return "ARES=1024,AMIN=128,AMAX=895,AFRT=512,SCAN=" + std::to_string(rpm); }
+// `ugvwatch sim --pp` for sim::steps_1024_parameters(rpm): the same geometry, from one place.
+std::string pp_flag(int rpm) {
+  const auto p = sim::steps_1024_parameters(rpm);
+  return "ARES=" + std::to_string(p.angular_resolution) + ",AMIN=" + std::to_string(p.first_step) +
+         ",AMAX=" + std::to_string(p.last_step) + ",AFRT=" + std::to_string(p.front_step) +
+         ",SCAN=" + std::to_string(p.rpm);
+}
 
 struct DumpedScan {
   std::int64_t device_ms = 0;
@@ -92,7 +98,7 @@ TEST_CASE("scip-dump --laser serial://LINK: 300 scans of 768 steps as sent, thro
   REQUIRE(scans.size() == 300);
 
   // Each scan's ranges are what the simulator rendered for it: its scene, seed 1, at its start.
-  const auto sensor = sim::steps_1024_parameters(kRpm);  // what pp_flag(kRpm) presents
+  const auto sensor = sim::steps_1024_parameters(kRpm);
   sim::SceneScanSource source(sim::ScenarioKind::gym_static, 1, sensor);
   std::vector<std::uint32_t> ranges(static_cast<std::size_t>(sensor.last_step + 1));
   std::vector<std::uint32_t> intensities(ranges.size());
