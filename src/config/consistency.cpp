@@ -58,6 +58,12 @@ void check_consistency(const Config& c, const KeyLocations& located, ErrorList& 
                 {"laser.last_step",
                  n(*laser.last_step) + " is less than laser.first_step (" + n(*laser.first_step) + ")"}});
 
+  if (c.alarm.confirm_hits > c.alarm.confirm_scans)
+    report.add({{"alarm.confirm_hits", n(c.alarm.confirm_hits) + " is greater than alarm.confirm_scans (" +
+                                           n(c.alarm.confirm_scans) + "): hits are counted among those scans"},
+                {"alarm.confirm_scans", n(c.alarm.confirm_scans) + " is less than alarm.confirm_hits (" +
+                                            n(c.alarm.confirm_hits) + ")"}});
+
   if (c.camera.backend == CameraBackend::replay && c.replay.directory.empty())
     report.add({{"camera.backend", "\"replay\" needs replay.directory (the recording to play)"},
                 {"replay.directory", "is empty, but camera.backend = \"replay\" needs it"}});

@@ -677,6 +677,10 @@ std::vector<Setting> build_settings() {
   s.push_back(make("alarm", "multicast_interface", R::output, &Config::alarm,
                    &AlarmSettings::multicast_interface, text(interface_check)));
   s.push_back(make("alarm", "zone", R::live, &Config::alarm, &AlarmSettings::zone, alarm_zone()));
+  s.push_back(make("alarm", "confirm_hits", R::live, &Config::alarm, &AlarmSettings::confirm_hits, integer(1, 100)));
+  s.push_back(make("alarm", "confirm_scans", R::live, &Config::alarm, &AlarmSettings::confirm_scans, integer(1, 100)));
+  s.push_back(make("alarm", "confirm_radius", R::live, &Config::alarm, &AlarmSettings::confirm_radius,
+                   number(above(0.0, 10.0))));
   // [pipeline]: queues and threads are sized once.
   const auto pipeline = [&s](std::string_view name, auto member, auto codec) {
     s.push_back(make("pipeline", name, R::process, &Config::pipeline, member, std::move(codec)));

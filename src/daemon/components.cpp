@@ -30,7 +30,8 @@ std::string heartbeat_reason(std::string_view reason) {
 }
 
 pipeline::DecisionSettings decision_settings(const config::Config& c) {
-  return {c.fusion.rule, c.fusion.threshold, c.laser_model.threshold, c.alarm.zone};
+  return {c.fusion.rule, c.fusion.threshold, c.laser_model.threshold, c.alarm.zone,
+          {c.alarm.confirm_hits, c.alarm.confirm_scans, c.alarm.confirm_radius}};
 }
 
 std::optional<DetectionStages> make_detection_stages(const config::Config& config, bool camera_frames,

@@ -32,6 +32,7 @@ pipeline::PipelineOptions pipeline_options(const config::Config& c, bool replay)
   o.threshold = decision.threshold;
   o.laser_threshold = decision.laser_threshold;
   o.zone = decision.zone;
+  o.alarm_confirmation = decision.alarm_confirmation;
   o.frame_width = c.camera.width;
   o.frame_height = c.camera.height;
   return o;

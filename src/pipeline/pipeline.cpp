@@ -44,6 +44,7 @@ Pipeline::Pipeline(PipelineOptions options, std::unique_ptr<laser::LaserDetector
       scans_(options.scan_queue, &wakeup_),
       frames_(options.frame_queue, &wakeup_),
       sync_(replay_sync(options)),
+      alarm_confirmation_(options.alarm_confirmation),
       latencies_ms_(kLatencyWindow, 0.0) {
   prepare_slots(scans_, [](Scan& s) {
     s.ranges_mm.reserve(1081);
@@ -219,6 +220,12 @@ void Pipeline::apply_pending_update() {
       options_.threshold = update->decision->threshold;
       options_.laser_threshold = update->decision->laser_threshold;
       options_.zone = update->decision->zone;
+      // New confirmation rules start from an empty history: the old one was counted by other rules.
+      if (update->decision->alarm_confirmation != options_.alarm_confirmation) {
+        options_.alarm_confirmation = update->decision->alarm_confirmation;
+        alarm_confirmation_ = AlarmConfirmation(options_.alarm_confirmation);
+        alarm_confirmation_.reserve(seen_humans_.capacity());
+      }
     }
     if (update->laser) std::swap(laser_, update->laser);
     if (update->replace_camera) std::swap(camera_, update->camera);
@@ -336,6 +343,10 @@ void Pipeline::process(const Scan& scan, const Frame* frame, bool skip_vision) {
   // As much room as the detector made for the most clusters a scan can have: no cycle allocates.
   if (p_camera_.capacity() < detections_.capacity()) p_camera_.reserve(detections_.capacity());
   if (result_.clusters.capacity() < detections_.capacity()) result_.clusters.reserve(detections_.capacity());
+  if (seen_humans_.capacity() < detections_.capacity()) {
+    seen_humans_.reserve(detections_.capacity());
+    alarm_confirmation_.reserve(detections_.capacity());
+  }
   p_camera_.assign(detections_.size(), std::nullopt);
   result_.had_frame = frame != nullptr;
   result_.vision_skipped = skip_vision && frame != nullptr && camera_ != nullptr;
@@ -346,8 +357,8 @@ void Pipeline::process(const Scan& scan, const Frame* frame, bool skip_vision) {
   result_.scan_seq = scan.seq;
   result_.stamp_ns = scan.host_ns;
   result_.received_ns = scan.received_ns;
-  result_.alarm = false;
   result_.clusters.resize(detections_.size());
+  seen_humans_.clear();
   for (std::size_t i = 0; i < detections_.size(); ++i) {
     const auto& d = detections_[i];
     auto& c = result_.clusters[i];
@@ -363,8 +374,9 @@ void Pipeline::process(const Scan& scan, const Frame* frame, bool skip_vision) {
     // measured on held-out real scans; docs/evaluation.md), not the fusion's.
     c.human = c.p >= (c.p_camera ? options_.threshold : options_.laser_threshold);
     c.in_zone = options_.zone.contains(c.x, c.y);
-    result_.alarm = result_.alarm || (c.human && c.in_zone);
+    if (c.human) seen_humans_.push_back({c.x, c.y, c.in_zone});
   }
+  result_.alarm = alarm_confirmation_.update(seen_humans_);
   sink_.on_cycle(result_);
   ++cycles_;
   if (options_.timing == Timing::live) record_latency(realtime_ns() - scan.received_ns);

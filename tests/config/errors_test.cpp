@@ -209,6 +209,12 @@ TEST_CASE("config: settings that contradict each other", "[config]") {
   // Only one of the two written: the error is placed at it.
   check_error("[laser]\n\nreconnect_backoff_max_ms = 50\n", "reconnect_backoff_max_ms",
               "laser.reconnect_backoff_max_ms", "50 is less than laser.reconnect_backoff_min_ms (100)");
+  check_error("[alarm]\nconfirm_hits = 4\nconfirm_scans = 3\n", "confirm_hits", "alarm.confirm_hits",
+              "4 is greater than alarm.confirm_scans (3): hits are counted among those scans");
+  check_error("[alarm]\nconfirm_hits = 2\n", "confirm_hits", "alarm.confirm_hits",
+              "2 is greater than alarm.confirm_scans (1): hits are counted among those scans");
+  check_error("[alarm]\nconfirm_radius = 0.0\n", "confirm_radius", "alarm.confirm_radius",
+              "0 is not in the range (0, 10]");
   check_error("[vision]\nroi = [1.8, 0.9]\n", "roi", "vision.roi",
               "1.8 x 0.9 m is smaller than vision.min_window (2 x 1 m)");
   check_error("[vision]\nmin_window = [2.0, 1.6]\n", "min_window", "vision.min_window",

@@ -180,6 +180,11 @@ struct AlarmSettings {
   int multicast_ttl = 1;
   std::string multicast_interface;  // interface name or its IPv4 address; "" = the kernel's choice
   AlarmZone zone;
+  // The alarm needs a human near the same place in confirm_hits of the last confirm_scans scans
+  // (1 of 1: every human in the zone alarms at once); docs/alarms.md, "Confirmed alarms".
+  int confirm_hits = 1;
+  int confirm_scans = 1;
+  double confirm_radius = 0.5;  // m
   friend bool operator==(const AlarmSettings&, const AlarmSettings&) = default;
 };
 

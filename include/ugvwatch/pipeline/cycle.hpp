@@ -31,7 +31,7 @@ struct CycleResult {
   bool had_frame = false;
   bool vision_skipped = false;   // shed: laser only although a frame was there
   std::vector<ClusterResult> clusters;
-  bool alarm = false;            // a human inside the alarm zone
+  bool alarm = false;            // a human inside the alarm zone (confirmed over scans if so set)
 };
 
 // The camera half of a cycle: for each laser cluster, whether the camera saw it and P_camera.

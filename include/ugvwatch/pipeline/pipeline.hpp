@@ -31,6 +31,7 @@
 #include "ugvwatch/config/config.hpp"
 #include "ugvwatch/frame.hpp"
 #include "ugvwatch/laser/laser_detector.hpp"
+#include "ugvwatch/pipeline/alarm_confirmation.hpp"
 #include "ugvwatch/pipeline/cycle.hpp"
 #include "ugvwatch/pipeline/scan_frame_synchronizer.hpp"
 #include "ugvwatch/pipeline/spsc_pool_queue.hpp"
@@ -53,6 +54,7 @@ struct PipelineOptions {
   double threshold = 0.5;        // fused P at or above: human (a cluster the camera judged)
   double laser_threshold = 0.5;  // P_laser at or above: human (a cluster the camera did not judge)
   config::AlarmZone zone;
+  AlarmConfirmationOptions alarm_confirmation;  // default: every human in the zone alarms at once
   int frame_width = 752;   // frames are preallocated at this size
   int frame_height = 480;
 };
@@ -63,6 +65,7 @@ struct DecisionSettings {
   double threshold = 0.5;
   double laser_threshold = 0.5;
   config::AlarmZone zone;
+  AlarmConfirmationOptions alarm_confirmation;
 };
 
 // What a reload changes in a running pipeline. Its thread applies all of it at once, between two
@@ -168,6 +171,8 @@ class Pipeline {
   std::vector<laser::LaserDetection> detections_;
   std::vector<std::optional<double>> p_camera_;
   CycleResult result_;
+  AlarmConfirmation alarm_confirmation_;
+  std::vector<SeenHuman> seen_humans_;  // this cycle's humans, for alarm_confirmation_
   std::size_t backlog_left_ = 0;  // laser_only / drop_newest: scans of the current backlog
   std::function<void()> before_cycle_;
 
