@@ -619,6 +619,12 @@ std::vector<Setting> build_settings() {
                          "then the install prefix (docs/configuration.md)");
   s.push_back(make("laser_model", "threshold", R::live, &Config::laser_model, &LaserModelSettings::threshold,
                    number(closed(0.0, 1.0))));
+  s.push_back(make("laser_model", "keep_threshold", R::live, &Config::laser_model,
+                   &LaserModelSettings::keep_threshold, number(closed(0.0, 1.0))));
+  s.push_back(make("laser_model", "keep_radius", R::live, &Config::laser_model, &LaserModelSettings::keep_radius,
+                   number(above(0.0, 10.0))));
+  s.push_back(make("laser_model", "keep_seconds", R::live, &Config::laser_model,
+                   &LaserModelSettings::keep_seconds, number(above(0.0, 2.0))));
   // Training settings: the daemon reads the model file, so a change has no effect on it.
   s.push_back(make("laser_model", "rounds", R::live, &Config::laser_model, &LaserModelSettings::rounds,
                    integer(1, 10000)));

@@ -30,7 +30,11 @@ std::string heartbeat_reason(std::string_view reason) {
 }
 
 pipeline::DecisionSettings decision_settings(const config::Config& c) {
-  return {c.fusion.rule, c.fusion.threshold, c.laser_model.threshold, c.alarm.zone,
+  return {c.fusion.rule,
+          c.fusion.threshold,
+          c.laser_model.threshold,
+          {c.laser_model.keep_threshold, c.laser_model.keep_radius, c.laser_model.keep_seconds},
+          c.alarm.zone,
           {c.alarm.confirm_hits, c.alarm.confirm_scans, c.alarm.confirm_radius}};
 }
 

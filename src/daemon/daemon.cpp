@@ -31,6 +31,7 @@ pipeline::PipelineOptions pipeline_options(const config::Config& c, bool replay)
   o.fusion_rule = decision.fusion_rule;
   o.threshold = decision.threshold;
   o.laser_threshold = decision.laser_threshold;
+  o.laser_hysteresis = decision.laser_hysteresis;
   o.zone = decision.zone;
   o.alarm_confirmation = decision.alarm_confirmation;
   o.frame_width = c.camera.width;

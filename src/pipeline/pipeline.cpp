@@ -44,6 +44,7 @@ Pipeline::Pipeline(PipelineOptions options, std::unique_ptr<laser::LaserDetector
       scans_(options.scan_queue, &wakeup_),
       frames_(options.frame_queue, &wakeup_),
       sync_(replay_sync(options)),
+      laser_hysteresis_(options.laser_hysteresis),
       alarm_confirmation_(options.alarm_confirmation),
       latencies_ms_(kLatencyWindow, 0.0) {
   prepare_slots(scans_, [](Scan& s) {
@@ -220,6 +221,11 @@ void Pipeline::apply_pending_update() {
       options_.threshold = update->decision->threshold;
       options_.laser_threshold = update->decision->laser_threshold;
       options_.zone = update->decision->zone;
+      if (update->decision->laser_hysteresis != options_.laser_hysteresis) {
+        options_.laser_hysteresis = update->decision->laser_hysteresis;
+        laser_hysteresis_ = HumanHysteresis(options_.laser_hysteresis);
+        laser_hysteresis_.reserve(seen_humans_.capacity());
+      }
       // New confirmation rules start from an empty history: the old one was counted by other rules.
       if (update->decision->alarm_confirmation != options_.alarm_confirmation) {
         options_.alarm_confirmation = update->decision->alarm_confirmation;
@@ -346,6 +352,7 @@ void Pipeline::process(const Scan& scan, const Frame* frame, bool skip_vision) {
   if (seen_humans_.capacity() < detections_.capacity()) {
     seen_humans_.reserve(detections_.capacity());
     alarm_confirmation_.reserve(detections_.capacity());
+    laser_hysteresis_.reserve(detections_.capacity());
   }
   p_camera_.assign(detections_.size(), std::nullopt);
   result_.had_frame = frame != nullptr;
@@ -359,6 +366,7 @@ void Pipeline::process(const Scan& scan, const Frame* frame, bool skip_vision) {
   result_.received_ns = scan.received_ns;
   result_.clusters.resize(detections_.size());
   seen_humans_.clear();
+  laser_hysteresis_.begin_scan(scan.host_ns);
   for (std::size_t i = 0; i < detections_.size(); ++i) {
     const auto& d = detections_[i];
     auto& c = result_.clusters[i];
@@ -371,11 +379,18 @@ void Pipeline::process(const Scan& scan, const Frame* frame, bool skip_vision) {
     c.p_camera = p_camera_[i];
     c.p = fusion::fuse(options_.fusion_rule, c.p_laser, c.p_camera);
     // Judged by the laser alone, a cluster meets the laser's own operating point (laser_model.threshold,
-    // measured on held-out real scans; docs/evaluation.md), not the fusion's.
-    c.human = c.p >= (c.p_camera ? options_.threshold : options_.laser_threshold);
+    // measured on held-out real scans; docs/evaluation.md), not the fusion's; near a human of the
+    // last laser_model.keep_seconds, the lower keep_threshold (docs/laser.md, "Keeping a person").
+    if (c.p_camera) {
+      c.human = c.p >= options_.threshold;
+    } else {
+      c.human = c.p >= options_.laser_threshold ||
+                (c.p >= options_.laser_hysteresis.keep_threshold && laser_hysteresis_.near_recent(c.x, c.y));
+    }
     c.in_zone = options_.zone.contains(c.x, c.y);
     if (c.human) seen_humans_.push_back({c.x, c.y, c.in_zone});
   }
+  laser_hysteresis_.end_scan(seen_humans_);
   result_.alarm = alarm_confirmation_.update(seen_humans_);
   sink_.on_cycle(result_);
   ++cycles_;

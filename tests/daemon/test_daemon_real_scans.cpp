@@ -1,7 +1,7 @@
 // Real scans through the whole daemon: a real recording (docs/evaluation.md, "Real scans") written
 // as the recording of the sensor that measured it, replayed by the daemon; every scan gives one
 // detection datagram whose humans are exactly the clusters the laser detector, run on the scan by
-// itself, finds at laser_model.threshold. This ties the daemon's datagrams to the scan-level measure
+// itself, finds at laser_model.threshold, and those its hysteresis keeps. This ties the daemon's datagrams to the scan-level measure
 // the evaluation reports.
 #include <unistd.h>
 
@@ -74,12 +74,32 @@ TEST_CASE("daemon: real scans replayed report per scan what the laser detector f
 
   laser::LaserDetector detector(laser::load_model(testing::shipped_laser_model()),
                                 wiring::segmentation_params(config.segmentation));
-  std::size_t humans = 0;
+  // The decision written out: P_laser at the threshold, or at keep_threshold near a human of the
+  // scans of the last keep_seconds (docs/laser.md, "Keeping a person"), by the datagrams' stamps.
+  const auto& m = config.laser_model;
+  std::vector<std::pair<std::int64_t, std::vector<laser::Point2>>> history;
+  std::size_t humans = 0, kept = 0;
   for (std::size_t k = 0; k < scans.size(); ++k) {
     INFO("scan " << k);
+    const auto stamp = detections[k].stamp_ns;
+    const auto near_recent = [&](laser::Point2 p) {
+      for (const auto& [t, past] : history) {
+        if (stamp - t > static_cast<std::int64_t>(m.keep_seconds * 1e9)) continue;
+        for (const auto& q : past)
+          if (laser::distance(p, q) <= m.keep_radius) return true;
+      }
+      return false;
+    };
     std::vector<laser::Point2> expected;
-    for (const auto& d : detector.detect(scans[k]))
-      if (d.probability >= config.laser_model.threshold) expected.push_back(d.cluster.centroid);
+    for (const auto& d : detector.detect(scans[k])) {
+      if (d.probability >= m.threshold) {
+        expected.push_back(d.cluster.centroid);
+      } else if (d.probability >= m.keep_threshold && near_recent(d.cluster.centroid)) {
+        expected.push_back(d.cluster.centroid);
+        ++kept;
+      }
+    }
+    history.emplace_back(stamp, expected);
     // The datagram lists humans nearest first; compare as sets.
     std::vector<laser::Point2> reported;
     for (const auto& h : detections[k].humans) reported.push_back({h.x, h.y});
@@ -95,4 +115,5 @@ TEST_CASE("daemon: real scans replayed report per scan what the laser detector f
     humans += expected.size();
   }
   CHECK(humans > 0);
+  CHECK(kept > 0);  // the shipped hysteresis did keep some
 }

@@ -59,7 +59,7 @@ TEST_CASE("pipeline: an update given while scans flow applies between two cycles
       for (int i = 0; i < 5000 && sink.count() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
       // Nothing can be a human at a threshold above 1; a new detector of the same model beside it.
       pipeline::StageUpdate update;
-      update.decision = pipeline::DecisionSettings{config::FusionRule::max, 1.01, 1.01, {}, {}};
+      update.decision = pipeline::DecisionSettings{config::FusionRule::max, 1.01, 1.01, {}, {}, {}};
       update.laser = simulator_detector();
       update.also = [&] { applied_at = sink.count(); };
       p.update_between_cycles(std::move(update));
@@ -99,11 +99,11 @@ TEST_CASE("pipeline: two updates given before the thread takes them merge, the l
   // Not started: both wait, then the thread's first pass applies them together.
   std::vector<int> order;
   pipeline::StageUpdate first;
-  first.decision = pipeline::DecisionSettings{config::FusionRule::max, 1.01, 1.01, {}, {}};
+  first.decision = pipeline::DecisionSettings{config::FusionRule::max, 1.01, 1.01, {}, {}, {}};
   first.also = [&] { order.push_back(1); };
   p.update_between_cycles(std::move(first));
   pipeline::StageUpdate second;
-  second.decision = pipeline::DecisionSettings{config::FusionRule::max, 0.0, 0.0, {}, {}};
+  second.decision = pipeline::DecisionSettings{config::FusionRule::max, 0.0, 0.0, {}, {}, {}};
   second.also = [&] { order.push_back(2); };
   p.update_between_cycles(std::move(second));
   CHECK(p.update_pending());

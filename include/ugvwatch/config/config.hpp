@@ -112,7 +112,12 @@ struct LaserModelSettings {
   std::optional<std::string> path;
   // P_laser at or above: human (laser alone). The operating point measured on held-out real
   // recordings (docs/evaluation.md); tools/evaluate --retrain writes it into the shipped file.
-  double threshold = 0.846;
+  double threshold = 0.920;
+  // A cluster within keep_radius of a human of the last keep_seconds is a human from P_laser >=
+  // keep_threshold on (>= threshold: off); docs/laser.md, "Keeping a person".
+  double keep_threshold = 0.3;
+  double keep_radius = 0.5;   // m
+  double keep_seconds = 0.5;  // s
   int rounds = 20;                                          // boosting rounds T (training)
   LaserFeatureSet feature_set = LaserFeatureSet::proposed;  // (training)
   friend bool operator==(const LaserModelSettings&, const LaserModelSettings&) = default;

@@ -32,6 +32,7 @@
 #include "ugvwatch/frame.hpp"
 #include "ugvwatch/laser/laser_detector.hpp"
 #include "ugvwatch/pipeline/alarm_confirmation.hpp"
+#include "ugvwatch/pipeline/human_hysteresis.hpp"
 #include "ugvwatch/pipeline/cycle.hpp"
 #include "ugvwatch/pipeline/scan_frame_synchronizer.hpp"
 #include "ugvwatch/pipeline/spsc_pool_queue.hpp"
@@ -53,6 +54,7 @@ struct PipelineOptions {
   config::FusionRule fusion_rule = config::FusionRule::mean;
   double threshold = 0.5;        // fused P at or above: human (a cluster the camera judged)
   double laser_threshold = 0.5;  // P_laser at or above: human (a cluster the camera did not judge)
+  HysteresisOptions laser_hysteresis;  // the laser-judged cluster near a recent human: a lower bar
   config::AlarmZone zone;
   AlarmConfirmationOptions alarm_confirmation;  // default: every human in the zone alarms at once
   int frame_width = 752;   // frames are preallocated at this size
@@ -64,6 +66,7 @@ struct DecisionSettings {
   config::FusionRule fusion_rule = config::FusionRule::mean;
   double threshold = 0.5;
   double laser_threshold = 0.5;
+  HysteresisOptions laser_hysteresis;
   config::AlarmZone zone;
   AlarmConfirmationOptions alarm_confirmation;
 };
@@ -171,6 +174,7 @@ class Pipeline {
   std::vector<laser::LaserDetection> detections_;
   std::vector<std::optional<double>> p_camera_;
   CycleResult result_;
+  HumanHysteresis laser_hysteresis_;
   AlarmConfirmation alarm_confirmation_;
   std::vector<SeenHuman> seen_humans_;  // this cycle's humans, for alarm_confirmation_
   std::size_t backlog_left_ = 0;  // laser_only / drop_newest: scans of the current backlog
