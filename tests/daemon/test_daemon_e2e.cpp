@@ -37,7 +37,10 @@ TEST_CASE("daemon: simulated sensor to UDP datagrams that match the ground truth
   const auto boot_ns = realtime_ns();
   sim::SimulatedSensor sensor({}, std::make_unique<sim::SceneScanSource>(kScene, kSeed));
   sensor.start();
-  const auto config = testing::daemon_config(sensor.port(), alarms.port(), {"alarm.send_empty=true"});
+  // Scan by scan against the detector alone: without the hysteresis over scans, which
+  // tests/pipeline/test_human_hysteresis.cpp and test_daemon_real_scans.cpp hold to its rule.
+  const auto config = testing::daemon_config(sensor.port(), alarms.port(),
+                                             {"alarm.send_empty=true", "laser_model.keep_threshold=1.0"});
   testing::DaemonThread daemon({}, config);
   daemon.start();
   const auto messages = alarms.collect(4s);

@@ -131,7 +131,8 @@ TEST_CASE("reload: a live setting changes between two cycles, over the same lase
     return std::any_of(m.humans.begin(), m.humans.end(), [](const auto& h) { return h.p < 0.9; });
   });
   REQUIRE(below > 0);
-  d.reload({{"fusion", {"threshold = 0.7"}}, {"laser_model", {"threshold = 0.9"}}});
+  // keep_threshold with it: a cluster the hysteresis keeps needs 0.9 too (docs/laser.md).
+  d.reload({{"fusion", {"threshold = 0.7"}}, {"laser_model", {"threshold = 0.9", "keep_threshold = 0.9"}}});
   REQUIRE(d.daemon.wait_for_stderr("reload: laser_model.threshold", 5s));
   d.rig.alarms.collect(200ms);
   const auto after = detections(d.rig.alarms.collect(1000ms));
