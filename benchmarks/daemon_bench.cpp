@@ -208,6 +208,46 @@ void BM_ReplayThroughputCamera(benchmark::State& state) {
   state.SetLabel("20 s gym_moving recording with 30 fps camera frames: laser, vision, fusion, --replay-speed 0");
 }
 
+// As a user evaluates a recording: the shipped config/ugvwatch.toml as it is (its camera section
+// makes the replay read the recorded frames; the model path points at the shipped boosted laser
+// model in the source tree, where an installed daemon finds it under /usr/share), a 60 s gym_moving
+// recording with 30 fps frames, `ugvwatchd --replay DIR --replay-speed 0`. Wall time from building
+// the daemon to the end of the replay, startup included; warnings only, so that the log does not
+// mix with the figures.
+void BM_ReplayShippedConfigCamera(benchmark::State& state) {
+  const auto& dir = recording(60, 30.0);
+  const std::vector<std::string> sets = {"laser_model.path=\"" + model_path() + "\""};
+  auto loaded = config::load_config(fs::path(UGVWATCH_SOURCE_DIR) / "config" / "ugvwatch.toml", sets);
+  if (!loaded) {
+    state.SkipWithError(loaded.error_text().c_str());
+    return;
+  }
+  const config::Config shipped = std::move(loaded).value();
+  for (auto _ : state) {
+    daemon::DaemonOptions options;
+    options.handle_signals = false;
+    options.replay_directory = dir.string();
+    options.replay_speed = 0;
+    options.log_level = "warning";
+    const auto t0 = std::chrono::steady_clock::now();
+    std::uint64_t cycles = 0;
+    std::uint64_t paired = 0;
+    {
+      daemon::Daemon d(options, shipped);
+      d.run();
+      cycles = d.cycles();
+      paired = d.pipeline_stats().paired;
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    state.SetIterationTime(wall);
+    state.counters["scans_per_s"] = static_cast<double>(cycles) / wall;
+    state.counters["scans"] = static_cast<double>(cycles);
+    state.counters["with_frame"] = static_cast<double>(paired);
+  }
+  state.SetLabel("shipped config/ugvwatch.toml, 60 s gym_moving recording with 30 fps frames, --replay-speed 0, "
+                 "wall time with startup");
+}
+
 // A 60 s recording replayed pass after pass at full speed for UGVWATCH_SOAK_SECONDS (default
 // 600): resident memory and open descriptors after warm-up, at the middle and at the end.
 void BM_ReplaySoak(benchmark::State& state) {
@@ -259,4 +299,5 @@ BENCHMARK(BM_LiveLatency)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime(
 BENCHMARK(BM_LiveLatencyCamera)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK(BM_ReplayThroughput)->Iterations(3)->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReplayThroughputCamera)->Iterations(3)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReplayShippedConfigCamera)->Iterations(3)->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReplaySoak)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);

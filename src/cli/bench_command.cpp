@@ -4,9 +4,11 @@
 #include <sys/utsname.h>
 
 #include <fmt/format.h>
+#include <cctype>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <thread>
 
 #include "subcommands.hpp"
@@ -43,11 +45,56 @@ class MarkdownReporter : public benchmark::BenchmarkReporter {
       }
       rows_.push_back(fmt::format("| {} | {} | {} | {} | {} | {} |", run.benchmark_name(), human_time(ns),
                                   human_time(cpu_ns), run.iterations, rate, extra + run.report_label));
+      Figures figures{run.benchmark_name(), ns, cpu_ns, {}};
+      for (const auto& [name, counter] : run.counters) figures.counters[name] = static_cast<double>(counter);
+      figures_.push_back(std::move(figures));
     }
   }
   [[nodiscard]] const std::vector<std::string>& rows() const { return rows_; }
 
+  // The figures the goals are stated in, from this run's rows: the full frame against the
+  // adaptive ROIs of 3 and 5 clusters (docs/benchmarks.md: at most 1/30 for 5), and the replay
+  // with camera frames under the shipped configuration. Empty when those cases did not run.
+  [[nodiscard]] std::string goal_lines() const {
+    std::string lines;
+    const auto* full = find("BM_VisionFullFrameDetectMultiScale");
+    for (const char* clusters : {"3", "5"}) {
+      const auto* rois = find(std::string("BM_VisionAdaptiveRois/") + clusters);
+      if (full == nullptr || rois == nullptr) continue;
+      lines += fmt::format(
+          "- vision, {} clusters: adaptive ROIs {:.2f} ms CPU ({:.2f} ms wall) against full-frame detectMultiScale "
+          "{:.2f} ms CPU ({:.2f} ms wall): 1/{:.1f} of it by CPU time, 1/{:.1f} by wall time\n",
+          clusters, rois->cpu_ns / 1e6, rois->wall_ns / 1e6, full->cpu_ns / 1e6, full->wall_ns / 1e6,
+          full->cpu_ns / rois->cpu_ns, full->wall_ns / rois->wall_ns);
+    }
+    if (const auto* replay = find("BM_ReplayShippedConfigCamera"); replay != nullptr) {
+      if (const auto it = replay->counters.find("scans_per_s"); it != replay->counters.end()) {
+        lines += fmt::format("- replay with camera frames, shipped configuration: {:.0f} scans/s wall, startup included\n",
+                             it->second);
+      }
+    }
+    return lines;
+  }
+
  private:
+  struct Figures {
+    std::string name;
+    double wall_ns = 0;
+    double cpu_ns = 0;
+    std::map<std::string, double> counters;
+  };
+  // The run named `name`, or `name` followed by google-benchmark's options ("/iterations:3",
+  // "/manual_time"), but not by an argument ("/5" is another case).
+  [[nodiscard]] const Figures* find(const std::string& name) const {
+    for (const auto& f : figures_) {
+      if (f.name == name) return &f;
+      const bool options_follow = f.name.size() > name.size() + 1 && f.name.compare(0, name.size(), name) == 0 &&
+                                  f.name[name.size()] == '/' &&
+                                  std::isdigit(static_cast<unsigned char>(f.name[name.size() + 1])) == 0;
+      if (options_follow) return &f;
+    }
+    return nullptr;
+  }
   static double multiplier(benchmark::TimeUnit unit) {
     switch (unit) {
       case benchmark::kNanosecond: return 1.0;
@@ -64,6 +111,7 @@ class MarkdownReporter : public benchmark::BenchmarkReporter {
     return fmt::format("{:.2f} s", ns / 1e9);
   }
   std::vector<std::string> rows_;
+  std::vector<Figures> figures_;
 };
 
 std::string machine_line() {
@@ -103,6 +151,7 @@ int run(const Options& o) {
   // single-threaded kernels, which is the steadier figure on a loaded machine.
   table += "| benchmark | wall per iteration | CPU per iteration | iterations | rate | notes |\n|---|---|---|---|---|---|\n";
   for (const auto& row : reporter.rows()) table += row + "\n";
+  if (const auto goals = reporter.goal_lines(); !goals.empty()) table += "\nAgainst the goals:\n\n" + goals;
   std::cout << table;
   if (!o.out.empty()) {
     std::ofstream file(o.out);
