@@ -5,6 +5,7 @@ ugvwatch_add_module(ugvwatch_vision
     cluster_projection.cpp
     roi.cpp
     hog_classifier.cpp
+    hog_block_grid.cpp
     svm_model.cpp
     model_io.cpp
     binomial_rule.cpp
@@ -15,3 +16,6 @@ ugvwatch_add_module(ugvwatch_vision
   PUBLIC_LIBS ugvwatch_config ugvwatch_laser Eigen3::Eigen opencv_core opencv_imgproc opencv_objdetect
   PRIVATE_LIBS ugvwatch_common opencv_ml opencv_imgcodecs)
 add_subdirectory(synthesis)
+# The HOG's row loops are the vision stage's hot path; -O3 lets GCC vectorise them (-O2's cost
+# model leaves loops of unknown length scalar).
+set_source_files_properties(hog_block_grid.cpp PROPERTIES COMPILE_OPTIONS -O3)

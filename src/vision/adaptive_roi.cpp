@@ -18,6 +18,15 @@ void resize_into(const cv::Mat& source, cv::Size size, cv::Mat& out) {
   cv::resize(source, out, size, 0.0, 0.0, shrinking ? cv::INTER_AREA : cv::INTER_LINEAR);
 }
 
+// `view` becomes a `size` image over `pixels`, which grows only when it is too small: cv::resize
+// into a cv::Mat of exactly that size writes into it instead of allocating one.
+cv::Mat& view_of(std::vector<unsigned char>& pixels, cv::Size size, cv::Mat& view) {
+  const auto needed = static_cast<std::size_t>(size.area());
+  if (pixels.size() < needed) pixels.resize(needed);
+  view = cv::Mat(size, CV_8UC1, pixels.data());
+  return view;
+}
+
 }  // namespace
 
 void validate(const AdaptiveParams& p) {
@@ -69,12 +78,12 @@ RoiDecision AdaptiveRoiClassifier::classify(const cv::Mat& region, double px_per
     const cv::Mat* level = &region;
     if (decision.levels == 0) {
       if (level_size != region.size()) {
-        resize_into(region, level_size, ws.base);
+        resize_into(region, level_size, view_of(ws.base_pixels, level_size, ws.base));
         level = &ws.base;
       }
       base = level;
     } else {
-      cv::resize(*base, ws.level, level_size, 0.0, 0.0, cv::INTER_LINEAR);
+      cv::resize(*base, view_of(ws.level_pixels, level_size, ws.level), level_size, 0.0, 0.0, cv::INTER_LINEAR);
       level = &ws.level;
     }
     // The window grid leaves a remainder of up to stride - 1 px; centre the grid so that the
@@ -84,7 +93,7 @@ RoiDecision AdaptiveRoiClassifier::classify(const cv::Mat& region, double px_per
                         hog_window_size.height + (level->rows - hog_window_size.height) / stride * stride);
     const cv::Rect centred((level->cols - grid.width) / 2, (level->rows - grid.height) / 2, grid.width,
                            grid.height);
-    classifier_.score_windows((*level)(centred), stride, ws.scores);
+    classifier_.score_windows((*level)(centred), stride, ws.blocks, ws.scores);
     for (const auto& w : ws.scores) {
       const double p = classifier_.probability(w.score);
       max_p = std::max(max_p, p);

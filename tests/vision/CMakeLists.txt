@@ -7,6 +7,7 @@ ugvwatch_test(test_vision
     test_model_io.cpp
     test_adaptive_roi.cpp
     test_semi_synthetic.cpp
+    test_vision_equivalence.cpp
     test_svm_training.cpp
     test_frame_size.cpp
   LIBS ugvwatch_vision ugvwatch_vision_synthesis opencv_calib3d opencv_imgcodecs

@@ -34,8 +34,13 @@ struct RoiDecision {
 // Scratch memory of one thread; reused between calls so that steady operation does not allocate.
 struct RoiWorkspace {
   cv::Mat region;
-  cv::Mat base;  // first pyramid level
-  cv::Mat level;
+  cv::Mat base;  // first pyramid level, a view of base_pixels
+  cv::Mat level;  // the current level, a view of level_pixels
+  // The levels' pixels: each level is smaller than the first, so storage grown to the largest
+  // first level serves every later one without allocating (a cv::Mat of another size would).
+  std::vector<unsigned char> base_pixels;
+  std::vector<unsigned char> level_pixels;
+  HogBlockGrid blocks;
   std::vector<WindowScore> scores;
 };
 

@@ -7,6 +7,7 @@
 #include <opencv2/objdetect.hpp>
 #include <vector>
 
+#include "ugvwatch/vision/hog_block_grid.hpp"
 #include "ugvwatch/vision/svm_model.hpp"
 
 namespace ugvwatch::vision {
@@ -35,9 +36,13 @@ class HogClassifier {
   [[nodiscard]] double score(const cv::Mat& window) const;
 
   // Scores every window position of `image` (8-bit, at least 64 x 128) on a grid of `stride` px,
-  // row by row from the top left. Uses cv::HOGDescriptor::detect with an unbounded hit threshold:
-  // its block cache computes each block histogram of the image once and every window reads the
-  // blocks it covers, instead of recomputing overlapping blocks per window. Thread-safe (const).
+  // row by row from the top left. The image's blocks are computed once into `blocks`
+  // (HogBlockGrid: the numbers of cv::HOGDescriptor) and each window's score is the dot product of
+  // the 105 blocks it covers with the weights, 15 rows of 7 consecutive blocks. Thread-safe
+  // (const) with one `blocks` per thread; `blocks` and `out` keep their storage, so that scoring
+  // allocates nothing once they have seen the largest image.
+  void score_windows(const cv::Mat& image, int stride, HogBlockGrid& blocks, std::vector<WindowScore>& out) const;
+  // The same with blocks of its own (allocates), for callers outside the detection path.
   void score_windows(const cv::Mat& image, int stride, std::vector<WindowScore>& out) const;
 
   [[nodiscard]] double probability(double score) const { return model_.probability(score); }
@@ -46,6 +51,10 @@ class HogClassifier {
  private:
   SvmModel model_;
   cv::HOGDescriptor hog_;
+  // The weights in the order the blocks of a window are read: row of blocks by row of blocks,
+  // 7 blocks a row, each block's values as HogBlockGrid stores them (cv::HOGDescriptor orders a
+  // descriptor column of blocks by column, and a block's cells column by column).
+  std::vector<float> window_weights_;
 };
 
 }  // namespace ugvwatch::vision
