@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <opencv2/core/utility.hpp>
 #include <thread>
 
 #include "ugvwatch/camera/simulated_camera.hpp"
@@ -223,6 +224,10 @@ void BM_ReplayShippedConfigCamera(benchmark::State& state) {
     return;
   }
   const config::Config shipped = std::move(loaded).value();
+  // ugvwatchd turns OpenCV's own thread pool off for its process (src/daemon/main.cpp), leaving
+  // vision to pipeline.workers threads; so does this case while it runs.
+  const int opencv_threads = cv::getNumThreads();
+  cv::setNumThreads(0);
   for (auto _ : state) {
     daemon::DaemonOptions options;
     options.handle_signals = false;
@@ -244,8 +249,9 @@ void BM_ReplayShippedConfigCamera(benchmark::State& state) {
     state.counters["scans"] = static_cast<double>(cycles);
     state.counters["with_frame"] = static_cast<double>(paired);
   }
+  cv::setNumThreads(opencv_threads);
   state.SetLabel("shipped config/ugvwatch.toml, 60 s gym_moving recording with 30 fps frames, --replay-speed 0, "
-                 "wall time with startup");
+                 "OpenCV's pool off as in ugvwatchd, wall time with startup");
 }
 
 // A 60 s recording replayed pass after pass at full speed for UGVWATCH_SOAK_SECONDS (default
