@@ -1,5 +1,7 @@
 #include "vision_stage.hpp"
 
+#include <algorithm>
+
 #include "ugvwatch/vision/frame_size.hpp"
 
 namespace ugvwatch::daemon {
@@ -31,7 +33,18 @@ void VisionStage::run_share(std::size_t slot) {
     // This may run on a helper thread: nothing may leave it. The first error of a job is kept
     // for classify() to rethrow on the pipeline thread; the other clusters still run.
     try {
-      const auto result = active_->classify(frame_, detections_[i].cluster, workspaces_[slot]);
+      auto result = active_->locate(detections_[i].cluster);
+      if (!result.seen()) continue;
+      const auto known = std::find_if(known_regions_.begin(), known_regions_.end(),
+                                      [&](const RegionResult& r) { return r.classified && r.roi == result.roi; });
+      if (known != known_regions_.end()) {
+        job_regions_[i] = *known;
+        p_camera_[i] = known->p_camera;
+        regions_reused_.fetch_add(1, std::memory_order_relaxed);
+        continue;
+      }
+      active_->classify_region(frame_, result, workspaces_[slot]);
+      job_regions_[i] = {true, result.roi, result.visibility, result.p_camera};
       p_camera_[i] = result.p_camera;
     } catch (...) {
       std::lock_guard lock(mutex_);
@@ -81,6 +94,10 @@ void VisionStage::classify(const Frame& frame, std::span<const laser::LaserDetec
   detections_ = detections;
   p_camera_ = p_camera;
   next_ = 0;
+  const FrameIdentity identity{frame.seq, frame.host_ns, active_};
+  if (known_frame_ != identity) known_regions_.clear();
+  known_frame_ = identity;
+  job_regions_.assign(detections.size(), RegionResult{});
   const bool parallel = !threads_.empty() && detections.size() > 1;
   if (parallel) {
     {
@@ -100,7 +117,13 @@ void VisionStage::classify(const Frame& frame, std::span<const laser::LaserDetec
     std::lock_guard lock(mutex_);
     error = std::exchange(error_, nullptr);
   }
-  if (error) std::rethrow_exception(error);
+  // This scan's regions are what the next scan on the same frame can reuse (a swap: no copy, and
+  // both vectors keep their storage).
+  std::swap(known_regions_, job_regions_);
+  if (error) {
+    known_frame_.reset();
+    std::rethrow_exception(error);
+  }
 }
 
 }  // namespace ugvwatch::daemon

@@ -9,9 +9,17 @@
 // it into a laser-only cycle (docs/reliability.md): it never reaches std::terminate.
 //
 // The stage's parallelism is its own helpers; it leaves OpenCV's process-wide thread count alone.
+//
+// A 30 fps frame is paired with two consecutive 40 Hz scans about every third scan. The second
+// time, a cluster whose region is the same pixel rectangle as one of the first time (anything
+// standing still, or moving less than the rounding of a pixel) takes that result instead of
+// classifying the region again. The result is a function of the frame's pixels and the rectangle
+// alone (VisionDetector::classify_region), so this changes no output and no determinism.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
+#include <cstdint>
 #include <exception>
 #include <functional>
 #include <memory>
@@ -38,6 +46,9 @@ class VisionStage final : public pipeline::CameraStage {
   void classify(const Frame& frame, std::span<const laser::LaserDetection> detections,
                 std::span<std::optional<double>> p_camera) override;
 
+  // Regions whose result was taken from the previous scan on the same frame, since construction.
+  [[nodiscard]] std::uint64_t regions_reused() const { return regions_reused_; }
+
  private:
   void worker(std::size_t slot);
   void run_share(std::size_t slot);
@@ -63,6 +74,24 @@ class VisionStage final : public pipeline::CameraStage {
   std::span<const laser::LaserDetection> detections_;
   std::span<std::optional<double>> p_camera_;
   std::atomic<std::size_t> next_{0};
+
+  // The regions classified on the frame of the previous call: read-only while a job runs.
+  struct FrameIdentity {
+    std::uint64_t seq = 0;
+    std::int64_t host_ns = 0;
+    const vision::VisionDetector* detector = nullptr;
+    friend bool operator==(const FrameIdentity&, const FrameIdentity&) = default;
+  };
+  struct RegionResult {
+    bool classified = false;  // false: the cluster was not seen, or its region not classified
+    cv::Rect roi;
+    vision::Visibility visibility = vision::Visibility::behind_camera;
+    std::optional<double> p_camera;
+  };
+  std::optional<FrameIdentity> known_frame_;
+  std::vector<RegionResult> known_regions_;
+  std::vector<RegionResult> job_regions_;  // slot i written by whichever thread takes cluster i
+  std::atomic<std::uint64_t> regions_reused_{0};
   std::exception_ptr error_;  // the first exception of the current job, guarded by mutex_
 };
 

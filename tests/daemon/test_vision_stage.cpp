@@ -4,11 +4,14 @@
 
 #include <algorithm>
 #include <atomic>
+#include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
 #include <optional>
 
 #include "ugvwatch/laser/cluster.hpp"
 #include "ugvwatch/vision/svm_model.hpp"
+#include "ugvwatch/vision/vision_detector.hpp"
 #include "vision_stage.hpp"
 
 using namespace ugvwatch;
@@ -58,4 +61,64 @@ TEST_CASE("vision stage: its helper threads leave OpenCV's process-wide thread c
   CHECK(opencv_splits_work());
   CHECK(cv::getNumThreads() == 3);
   cv::setNumThreads(original);
+}
+
+TEST_CASE("vision stage: a frame paired with a second scan reuses the regions that did not move",
+          "[daemon][vision][reuse]") {
+  const config::CalibrationSettings calibration;
+  const cv::Size size(752, 480);
+  auto detector = std::make_unique<vision::VisionDetector>(
+      vision::CameraModel(calibration, size), vision::default_people_model(), vision::VisionOptions::from_settings({}));
+  // A second detector of the same settings, never reusing anything: what each result must be.
+  const vision::VisionDetector reference(vision::CameraModel(calibration, size), vision::default_people_model(),
+                                         vision::VisionOptions::from_settings({}));
+  daemon::VisionStage stage(std::move(detector), calibration, 1);
+
+  Frame frame;
+  frame.seq = 7;
+  frame.host_ns = 1'000'000'000;
+  frame.width = size.width;
+  frame.height = size.height;
+  frame.stride = size.width;
+  frame.pixels.resize(static_cast<std::size_t>(size.area()));
+  cv::Mat pixels(size, CV_8UC1, frame.pixels.data());
+  cv::RNG rng(5);
+  rng.fill(pixels, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(pixels, pixels, {0, 0}, 1.5);
+
+  const auto cluster_at = [](double x, double y) {
+    return laser::LaserDetection{laser::make_cluster({0, 1, 2}, {{x, y - 0.15}, {x - 0.05, y}, {x, y + 0.15}}), 1.0, 0.9};
+  };
+  const auto expected = [&](const std::vector<laser::LaserDetection>& detections) {
+    vision::RoiWorkspace ws;
+    std::vector<std::optional<double>> p;
+    for (const auto& d : detections) p.push_back(reference.classify(pixels, d.cluster, ws).p_camera);
+    return p;
+  };
+
+  // A scan: three clusters in view, one behind the camera.
+  std::vector<laser::LaserDetection> first{cluster_at(4.0, -1.0), cluster_at(6.0, 0.5), cluster_at(9.0, 1.0),
+                                           cluster_at(-3.0, 0.0)};
+  std::vector<std::optional<double>> p(first.size());
+  stage.classify(frame, first, p);
+  CHECK(p == expected(first));
+  CHECK_FALSE(p[3].has_value());
+  CHECK(stage.regions_reused() == 0);
+
+  // The next scan on the same frame: two clusters where they were, one moved by 20 cm, and a new one.
+  std::vector<laser::LaserDetection> second{cluster_at(6.0, 0.5), cluster_at(4.0, -1.2), cluster_at(9.0, 1.0),
+                                            cluster_at(5.0, 2.0)};
+  p.assign(second.size(), std::nullopt);
+  stage.classify(frame, second, p);
+  CHECK(p == expected(second));
+  CHECK(stage.regions_reused() == 2);
+
+  // The next frame: nothing is reused, even where the regions are the same.
+  frame.seq = 8;
+  frame.host_ns += 33'333'333;
+  cv::GaussianBlur(pixels, pixels, {0, 0}, 1.0);
+  p.assign(second.size(), std::nullopt);
+  stage.classify(frame, second, p);
+  CHECK(p == expected(second));
+  CHECK(stage.regions_reused() == 2);
 }

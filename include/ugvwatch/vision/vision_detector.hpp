@@ -52,6 +52,14 @@ class VisionDetector {
   [[nodiscard]] ClusterVision classify(const cv::Mat& frame, const laser::Cluster& cluster,
                                        RoiWorkspace& workspace) const;
 
+  // classify() in its two halves. locate(): the projection and the region, which need no frame;
+  // `seen()` then means a region is to be classified. classify_region(): the region's pixels
+  // classified (visibility may still become cut_by_border or too_far). The result of the second
+  // depends on nothing but the frame's pixels and `out.roi`, so a caller may keep it for another
+  // cluster of the same frame with the same region.
+  [[nodiscard]] ClusterVision locate(const laser::Cluster& cluster) const;
+  void classify_region(const cv::Mat& frame, ClusterVision& out, RoiWorkspace& workspace) const;
+
   // All clusters of a scan, in order, into `out` (its storage is reused).
   void classify_all(const cv::Mat& frame, std::span<const laser::Cluster> clusters,
                     std::vector<ClusterVision>& out, RoiWorkspace& workspace) const;
@@ -66,6 +74,7 @@ class VisionDetector {
 
  private:
   VisionDetector(CameraModel camera, std::shared_ptr<const HogClassifier> classifier, VisionOptions options);
+  void check_frame(const cv::Mat& frame) const;
 
   CameraModel camera_;
   VisionOptions options_;
