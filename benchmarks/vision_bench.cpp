@@ -1,9 +1,10 @@
 // The vision module on one 752 x 480 semi-synthetic frame: the adaptive-ROI classification of the
 // clusters of a typical scan (three or five projected clusters between 4.5 and 14 m, three of them
 // people)
-// against OpenCV's full-frame detectMultiScale with the same default people detector. Goal: the
-// ROI path costs at most 1/20 of the full frame. Both run on one thread (cv::setNumThreads(1)):
-// the pipeline gives each worker its own clusters.
+// against OpenCV's full-frame detectMultiScale with the same default people detector and its
+// default parameters. Goal: the ROI path for five clusters costs at most 1/30 of the full frame
+// (`ugvwatch bench` prints the ratios). Both run on one thread (cv::setNumThreads(1)): the
+// pipeline gives each worker its own clusters.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
