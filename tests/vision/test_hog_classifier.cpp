@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 #include <opencv2/core.hpp>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 
 #include "ugvwatch/vision/hog_classifier.hpp"
@@ -73,4 +74,32 @@ TEST_CASE("vision: the default model is OpenCV's people detector", "[vision][hog
   CHECK(model.true_negative_rate > 0.9);
   CHECK(model.true_negative_rate < 1.0);
   CHECK(model.platt.a < 0.0);  // higher scores mean more likely a person
+}
+
+TEST_CASE("vision: window scores of a view read the pixels around it as OpenCV's detect does",
+          "[vision][hog]") {
+  const HogClassifier classifier(default_people_model());
+  cv::HOGDescriptor hog = make_paper_hog();
+  std::vector<float> svm(classifier.model().weights);
+  svm.push_back(static_cast<float>(classifier.model().bias));
+  hog.setSVMDetector(svm);
+  const cv::Mat image = textured({200, 260}, 4);
+  HogBlockGrid blocks;
+  std::vector<WindowScore> ours;
+  // Inside the image (the gradient at the view's edges reads the image beyond them), at its top
+  // left corner and at its bottom right corner (mirrored there), and the whole image.
+  for (const cv::Rect& r : {cv::Rect(13, 21, 64 + 24, 128 + 16), cv::Rect(0, 0, 64 + 8, 128 + 8),
+                            cv::Rect(200 - 72, 260 - 136, 72, 136), cv::Rect(0, 0, 200, 260)}) {
+    const cv::Mat view = image(r);
+    classifier.score_windows(view, 8, blocks, ours);
+    std::vector<cv::Point> locations;
+    std::vector<double> theirs;
+    hog.detect(view, locations, theirs, -std::numeric_limits<double>::max(), cv::Size(8, 8), cv::Size(0, 0));
+    INFO("view " << r);
+    REQUIRE(ours.size() == theirs.size());
+    for (std::size_t i = 0; i < ours.size(); ++i) {
+      CHECK(ours[i].top_left == locations[i]);
+      CHECK(ours[i].score == Approx(theirs[i]).margin(1e-4));
+    }
+  }
 }
