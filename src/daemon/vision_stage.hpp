@@ -10,7 +10,8 @@
 //
 // The stage's parallelism is its own helpers; it leaves OpenCV's process-wide thread count alone.
 //
-// A 30 fps frame is paired with two consecutive 40 Hz scans about every third scan. The second
+// Four 40 Hz scans come for every three 30 fps frames, so one frame in three is paired with two
+// consecutive scans (when the pairing tolerance, half of camera.fps's period, allows). The second
 // time, a cluster whose region is the same pixel rectangle as one of the first time (anything
 // standing still, or moving less than the rounding of a pixel) takes that result instead of
 // classifying the region again. The result is a function of the frame's pixels and the rectangle
