@@ -4,11 +4,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "scene_scans.hpp"
-#include "ugvwatch/laser/model_io.hpp"
+#include "replayed_cycles.hpp"
 #include "ugvwatch/pipeline/alarm_confirmation.hpp"
-#include "ugvwatch/pipeline/pipeline.hpp"
-#include "ugvwatch/sim/scene_simulator.hpp"
 
 using namespace ugvwatch;
 using pipeline::AlarmConfirmation;
@@ -79,25 +76,10 @@ TEST_CASE("pipeline: a confirmed alarm comes k - 1 scans after the first human, 
   // cycles that hold a human in the zone raise no alarm, and from then on a cycle alarms exactly
   // when it and the two before it had a human near one of its humans in the zone.
   const auto run = [](pipeline::AlarmConfirmationOptions confirm) {
-    struct Collector final : pipeline::CycleSink {
-      std::vector<pipeline::CycleResult> cycles;
-      void on_cycle(const pipeline::CycleResult& r) override { cycles.push_back(r); }
-    } sink;
     pipeline::PipelineOptions options;
-    options.timing = pipeline::Timing::replay;
     options.alarm_confirmation = confirm;
     options.zone = config::AlarmZone{-30.0, 30.0, -30.0, 30.0};  // the whole gym
-    pipeline::Pipeline p(options,
-                         std::make_unique<laser::LaserDetector>(laser::load_model(
-                             std::string(UGVWATCH_SOURCE_DIR) + "/models/laser-model-sim.txt")),
-                         nullptr, sink);
-    p.start();
-    sim::SceneSimulator scene(sim::ScenarioKind::gym_static, 5);
-    for (std::uint64_t k = 0; k < 40; ++k) p.offer_scan(test::scene_scan(scene, k));
-    p.end_of_input();
-    p.wait_until_idle();
-    p.stop();
-    return sink.cycles;
+    return test::replayed_cycles(options, sim::ScenarioKind::gym_static, 5, 40);
   };
   const auto plain = run({});
   const auto confirmed = run({.hits = 3, .scans = 3, .radius_m = 0.5});

@@ -5,11 +5,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "scene_scans.hpp"
-#include "ugvwatch/laser/model_io.hpp"
+#include "replayed_cycles.hpp"
 #include "ugvwatch/pipeline/human_hysteresis.hpp"
-#include "ugvwatch/pipeline/pipeline.hpp"
-#include "ugvwatch/sim/scene_simulator.hpp"
 
 using namespace ugvwatch;
 using pipeline::HumanHysteresis;
@@ -71,27 +68,11 @@ TEST_CASE(
     "pipeline: a cluster below the threshold is a human only near a recent human, and only from "
     "keep_threshold on",
     "[pipeline][hysteresis]") {
-  struct Collector final : pipeline::CycleSink {
-    std::vector<pipeline::CycleResult> cycles;
-    void on_cycle(const pipeline::CycleResult& r) override { cycles.push_back(r); }
-  };
   const auto run = [](double threshold, pipeline::HysteresisOptions hysteresis) {
-    Collector sink;
     pipeline::PipelineOptions options;
-    options.timing = pipeline::Timing::replay;
     options.laser_threshold = threshold;
     options.laser_hysteresis = hysteresis;
-    pipeline::Pipeline p(options,
-                         std::make_unique<laser::LaserDetector>(laser::load_model(
-                             std::string(UGVWATCH_SOURCE_DIR) + "/models/laser-model-sim.txt")),
-                         nullptr, sink);
-    p.start();
-    sim::SceneSimulator scene(sim::ScenarioKind::gym_moving, 3);
-    for (std::uint64_t k = 0; k < 80; ++k) p.offer_scan(test::scene_scan(scene, k));
-    p.end_of_input();
-    p.wait_until_idle();
-    p.stop();
-    return sink.cycles;
+    return test::replayed_cycles(options, sim::ScenarioKind::gym_moving, 3, 80);
   };
   const pipeline::HysteresisOptions keep{.keep_threshold = 0.3, .radius_m = 0.5, .seconds = 0.1};
   const auto plain = run(0.8, {});

@@ -7,7 +7,7 @@
 
 #include "ugvwatch/laser/model_io.hpp"
 #include "ugvwatch/pipeline/pipeline.hpp"
-#include "scene_scans.hpp"
+#include "replayed_cycles.hpp"
 #include "ugvwatch/sim/scene_simulator.hpp"
 
 using namespace ugvwatch;
@@ -130,20 +130,12 @@ TEST_CASE("pipeline: the alarm is a human inside the zone, its edges included", 
 
   // In the pipeline: a cycle raises the alarm exactly when one of its humans is in the zone.
   pipeline::PipelineOptions options;
-  options.timing = pipeline::Timing::replay;
   // The scene's person stands about (5.5, 8): the zone's edge at y = 8 cuts through the places its
   // cluster is seen at, scan by scan.
   options.zone = config::AlarmZone{0.0, 30.0, 0.0, 8.0};
-  Collector sink;
-  pipeline::Pipeline p(options, simulator_detector(), nullptr, sink);
-  p.start();
-  sim::SceneSimulator scene(sim::ScenarioKind::gym_static, 5);
-  for (std::uint64_t k = 0; k < 40; ++k) p.offer_scan(test::scene_scan(scene, k));
-  p.end_of_input();
-  p.wait_until_idle();
-  p.stop();
+  const auto cycles = test::replayed_cycles(options, sim::ScenarioKind::gym_static, 5, 40);
   std::size_t alarms = 0, humans_outside = 0;
-  for (const auto& cycle : sink.cycles()) {
+  for (const auto& cycle : cycles) {
     bool expected = false;
     for (const auto& c : cycle.clusters) {
       CHECK(c.in_zone == options.zone.contains(c.x, c.y));
