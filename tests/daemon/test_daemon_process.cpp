@@ -69,6 +69,10 @@ TEST_CASE("ugvwatchd: SIGHUP reloads a good config, keeps running on a bad one; 
   testing::ChildProcess daemon({UGVWATCH_DAEMON_PATH, "--config", file.path.string()});
   REQUIRE(daemon.started());
 
+  // From its first detection on (its start-up, much longer under a sanitizer, is not the subject).
+  for (int i = 0; i < 150; ++i) {
+    if (count_with_rule(alarms.collect(100ms), "mean") > 0) break;
+  }
   const auto before = alarms.collect(1500ms);
   CHECK(count_with_rule(before, "mean") > 20);
 
@@ -154,6 +158,10 @@ TEST_CASE("ugvwatchd: listens on nothing, and datagrams sent to its socket chang
     }
     return messages;
   };
+  // From its first detection on (its start-up, much longer under a sanitizer, is not the subject).
+  for (int i = 0; i < 150; ++i) {
+    if (count_with_rule(collect(100ms), "mean") > 0) break;
+  }
   const auto before = collect(1500ms);
   REQUIRE(daemon_socket);
   REQUIRE(count_with_rule(before, "mean") > 20);
