@@ -8,6 +8,8 @@
 #include <span>
 #include <vector>
 
+#include "ugvwatch/pipeline/seen_human.hpp"
+
 namespace ugvwatch::pipeline {
 
 struct AlarmConfirmationOptions {
@@ -15,12 +17,6 @@ struct AlarmConfirmationOptions {
   int scans = 1;          // out of this many last scans; hits = scans = 1: every human alarms at once
   double radius_m = 0.5;  // "near": within this distance of the human of this scan
   friend bool operator==(const AlarmConfirmationOptions&, const AlarmConfirmationOptions&) = default;
-};
-
-struct SeenHuman {
-  double x = 0;
-  double y = 0;
-  bool in_zone = false;
 };
 
 class AlarmConfirmation {
@@ -38,8 +34,6 @@ class AlarmConfirmation {
 
   // Forgets the scans seen so far (a replay that starts over, new options).
   void reset();
-
-  [[nodiscard]] const AlarmConfirmationOptions& options() const { return options_; }
 
  private:
   [[nodiscard]] bool near_one_of(const SeenHuman& h, const std::vector<SeenHuman>& scan) const;

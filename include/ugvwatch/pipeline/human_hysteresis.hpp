@@ -10,7 +10,7 @@
 #include <span>
 #include <vector>
 
-#include "ugvwatch/pipeline/alarm_confirmation.hpp"
+#include "ugvwatch/pipeline/seen_human.hpp"
 
 namespace ugvwatch::pipeline {
 
@@ -36,8 +36,6 @@ class HumanHysteresis {
 
   // Makes room for scans of up to `humans` humans, so that end_scan() does not allocate for them.
   void reserve(std::size_t humans);
-
-  [[nodiscard]] const HysteresisOptions& options() const { return options_; }
 
  private:
   struct PastScan {

@@ -176,7 +176,7 @@ class Pipeline {
   CycleResult result_;
   HumanHysteresis laser_hysteresis_;
   AlarmConfirmation alarm_confirmation_;
-  std::vector<SeenHuman> seen_humans_;  // this cycle's humans, for alarm_confirmation_
+  std::vector<SeenHuman> seen_humans_;  // this cycle's humans, for the hysteresis and the confirmation
   std::size_t backlog_left_ = 0;  // laser_only / drop_newest: scans of the current backlog
   std::function<void()> before_cycle_;
 
