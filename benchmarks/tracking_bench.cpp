@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "ugvwatch/tracking/tracker.hpp"
+#include "ugvwatch/wiring/tracking_options.hpp"
 
 namespace {
 
@@ -50,7 +51,7 @@ class WalkingCrowd {
 
 void run(benchmark::State& state, const std::optional<Odometry>& motion) {
   const WalkingCrowd crowd;
-  Tracker tracker(tracker_params(ugvwatch::config::TrackingSettings{}));
+  Tracker tracker(ugvwatch::wiring::tracker_params(ugvwatch::config::TrackingSettings{}));
   std::int64_t k = 0;
   for (; k < 100; ++k) tracker.update(k * kPeriodNs, crowd.scan(k), motion);  // every track confirmed
   for (auto _ : state) {

@@ -33,7 +33,7 @@ std::optional<Scene> make_scene() {
       *video, std::filesystem::temp_directory_path() / "ugvwatch-vision-sprites");
   auto backgrounds = synthesis::load_backgrounds({752, 480}, synthesis::default_background_names());
   if (backgrounds.empty()) return std::nullopt;
-  const CameraModel camera(config::CalibrationSettings{}, {752, 480});
+  const CameraModel camera(vision::CameraGeometry{}, {752, 480});
   const synthesis::FrameSynthesizer synth(camera, library, std::move(backgrounds));
   const std::vector<synthesis::SyntheticPerson> people{
       {4.5, 1.0, 1.75, 3}, {8.0, -1.5, 1.70, 20}, {11.0, 2.0, 1.80, 41}};
@@ -57,7 +57,7 @@ void BM_VisionAdaptiveRois(benchmark::State& state) {
     return;
   }
   cv::setNumThreads(1);
-  const VisionDetector detector(CameraModel(config::CalibrationSettings{}, {752, 480}),
+  const VisionDetector detector(CameraModel(vision::CameraGeometry{}, {752, 480}),
                                 default_people_model(), VisionOptions{});
   RoiWorkspace ws;
   std::vector<ClusterVision> out;

@@ -13,8 +13,8 @@ namespace ugvwatch::camera {
 
 namespace {
 
-std::string settings_problem(const config::CameraSettings& s) {
-  const std::string_view backend = config::to_string(s.backend);
+std::string settings_problem(const CameraOptions& s) {
+  const std::string_view backend = backend_kind_name(s.backend);
   if (s.width <= 0 || s.height <= 0) {
     return fmt::format("{}: camera size {}x{}: width and height must be positive", backend, s.width,
                        s.height);
@@ -24,10 +24,10 @@ std::string settings_problem(const config::CameraSettings& s) {
   if (s.stale_timeout_ms <= 0) {
     return fmt::format("{}: stale_timeout_ms {} must be positive", backend, s.stale_timeout_ms);
   }
-  if (s.backend == config::CameraBackend::v4l2 && !s.id.empty() && s.id.front() != '/') {
+  if (s.backend == BackendKind::v4l2 && !s.id.empty() && s.id.front() != '/') {
     return fmt::format("v4l2: camera id '{}' is not a device path such as /dev/video0", s.id);
   }
-  if (s.backend == config::CameraBackend::dc1394 && !s.id.empty() && !parse_dc1394_guid(s.id)) {
+  if (s.backend == BackendKind::dc1394 && !s.id.empty() && !parse_dc1394_guid(s.id)) {
     return fmt::format(
         "dc1394: camera id '{}' is not a GUID of 1 to 16 hexadecimal digits (e.g. 00b09d0100a1b2c3)", s.id);
   }
@@ -41,10 +41,10 @@ std::unique_ptr<Camera> make_threaded_camera(std::unique_ptr<CameraBackend> back
   return std::make_unique<ThreadedCamera>(std::move(backend), std::move(callbacks), stale_after, timing);
 }
 
-CameraOrError make_camera(const config::CameraSettings& settings, CameraCallbacks callbacks,
+CameraOrError make_camera(const CameraOptions& settings, CameraCallbacks callbacks,
                           const CameraTiming& timing) {
-  if (settings.backend == config::CameraBackend::none) return {};
-  if (settings.backend == config::CameraBackend::replay) {
+  if (settings.backend == BackendKind::none) return {};
+  if (settings.backend == BackendKind::replay) {
     return {
         nullptr,
         "camera backend 'replay' is not a live camera: its frames come from the recording (make_recorded_camera)"};
@@ -53,17 +53,17 @@ CameraOrError make_camera(const config::CameraSettings& settings, CameraCallback
 
   std::unique_ptr<CameraBackend> backend;
   switch (settings.backend) {
-    case config::CameraBackend::aravis:
+    case BackendKind::aravis:
       backend = make_aravis_backend(settings);
       break;
-    case config::CameraBackend::v4l2:
+    case BackendKind::v4l2:
       backend = make_v4l2_backend(settings);
       break;
-    case config::CameraBackend::dc1394:
+    case BackendKind::dc1394:
       backend = make_dc1394_backend(settings);
       break;
-    case config::CameraBackend::replay:
-    case config::CameraBackend::none:
+    case BackendKind::replay:
+    case BackendKind::none:
       return {};
   }
   return {make_threaded_camera(std::move(backend), std::move(callbacks),

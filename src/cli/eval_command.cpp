@@ -18,6 +18,8 @@
 #include "ugvwatch/sim/scene_camera.hpp"
 #include "ugvwatch/vision/svm_model.hpp"
 #include "ugvwatch/wiring/laser_options.hpp"
+#include "ugvwatch/wiring/tracking_options.hpp"
+#include "ugvwatch/wiring/vision_options.hpp"
 
 namespace ugvwatch::cli {
 
@@ -91,7 +93,7 @@ int fusion_plan(const Options& o, const config::Config& config, const laser::Mod
   const std::string& vision_model = o.vision_model.empty() ? config.vision.model : o.vision_model;
   try {
     setup.svm = vision::load_svm_model(vision_model);
-    setup.vision = vision::VisionOptions::from_settings(config.vision);
+    setup.vision = wiring::vision_options(config.vision);
   } catch (const std::exception& e) {
     std::cerr << "ugvwatch eval: --vision-model / vision: " << e.what() << "\n";
     return 2;
@@ -160,7 +162,7 @@ int run(const Options& o) {
     if (!o.skip_tracking) {
       // The daemon's tracker on the shipped laser model's humans, scored against the simulator.
       tracking::TrackingEvaluationSettings settings;
-      settings.tracker = tracking::tracker_params(config->tracking);
+      settings.tracker = wiring::tracker_params(config->tracking);
       settings.segmentation = plan.segmentation;
       settings.human_threshold = config->laser_model.threshold;
       const auto scenarios = tracking::default_tracking_scenarios();

@@ -11,7 +11,7 @@
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/common/repeat_limiter.hpp"
 #include "ugvwatch/hokuyo/hokuyo_driver.hpp"
-#include "ugvwatch/pipeline/spsc_pool_queue.hpp"
+#include "ugvwatch/common/spsc_pool_queue.hpp"
 #include "ugvwatch/replay/laser_replay.hpp"
 
 namespace ugvwatch::cli {
@@ -87,7 +87,7 @@ int run(const Options& o) {
 
   // The driver thread only copies into a free slot; printing (which may block on a slow pipe)
   // happens here, so a slow reader never stalls the sensor connection.
-  pipeline::SpscPoolQueue<Scan> queue(256);
+  common::SpscPoolQueue<Scan> queue(256);
   std::atomic<std::uint64_t> overflow{0};
   hokuyo::HokuyoDriver driver(
       options,

@@ -15,30 +15,15 @@ namespace ugvwatch::config::detail {
 template <class E>
 struct EnumNames;
 
+// The camera module spells its enums itself, since its backends name them in their messages.
 template <>
 struct EnumNames<CameraBackend> {
-  static constexpr std::array<std::pair<CameraBackend, std::string_view>, 5> entries{{
-      {CameraBackend::dc1394, "dc1394"},
-      {CameraBackend::aravis, "aravis"},
-      {CameraBackend::v4l2, "v4l2"},
-      {CameraBackend::replay, "replay"},
-      {CameraBackend::none, "none"},
-  }};
+  static constexpr auto& entries = camera::backend_kind_names;
 };
 
 template <>
 struct EnumNames<PixelFormat> {
-  static constexpr std::array<std::pair<PixelFormat, std::string_view>, 9> entries{{
-      {PixelFormat::mono8, "mono8"},
-      {PixelFormat::mono16, "mono16"},
-      {PixelFormat::rgb8, "rgb8"},
-      {PixelFormat::bgr8, "bgr8"},
-      {PixelFormat::yuyv, "yuyv"},
-      {PixelFormat::bayer_rggb8, "bayer_rggb8"},
-      {PixelFormat::bayer_grbg8, "bayer_grbg8"},
-      {PixelFormat::bayer_gbrg8, "bayer_gbrg8"},
-      {PixelFormat::bayer_bggr8, "bayer_bggr8"},
-  }};
+  static constexpr auto& entries = camera::pixel_format_names;
 };
 
 template <>

@@ -5,6 +5,7 @@
 
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/common/logging.hpp"
+#include "ugvwatch/wiring/tracking_options.hpp"
 
 namespace ugvwatch::daemon {
 
@@ -22,7 +23,7 @@ void AlarmSink::make_tracker(const config::Config& config) {
   tracker_.reset();
   last_tracked_ns_.reset();
   if (config.tracking.enabled) {
-    tracker_.emplace(tracking::tracker_params(config.tracking));
+    tracker_.emplace(wiring::tracker_params(config.tracking));
     tracked_humans_.reserve(64);
   }
 }

@@ -12,6 +12,7 @@
 #include "ugvwatch/wiring/laser_options.hpp"
 #include "ugvwatch/wiring/model_location.hpp"
 #include "ugvwatch/wiring/sensor_options.hpp"
+#include "ugvwatch/wiring/vision_options.hpp"
 
 namespace ugvwatch::daemon {
 
@@ -61,7 +62,7 @@ std::optional<DetectionStages> make_detection_stages(const config::Config& confi
       const cv::Size frame_size(config.camera.width, config.camera.height);
       auto vision_detector = std::make_unique<vision::VisionDetector>(
           vision::CameraModel(config.calibration, frame_size), vision::load_svm_model(config.vision.model),
-          vision::VisionOptions::from_settings(config.vision));
+          wiring::vision_options(config.vision));
       stages.camera = std::make_unique<VisionStage>(std::move(vision_detector), config.calibration,
                                                     std::max(0, config.pipeline.workers - 1));
       stages.frame_gate = FrameSizeGate{frame_size};

@@ -13,6 +13,7 @@
 #include "ugvwatch/daemon/service_notifier.hpp"
 #include "ugvwatch/replay/laser_replay.hpp"
 #include "ugvwatch/replay/recording_reader.hpp"
+#include "ugvwatch/wiring/alarm_options.hpp"
 
 namespace ugvwatch::daemon {
 
@@ -118,7 +119,7 @@ std::unique_ptr<Components> Daemon::build(const config::Config& config, std::str
   c->set_laser_model(stages->model_path, stages->model_crc32);
   spdlog::info("laser model: {} (crc32 {})", stages->model_path, stages->model_crc32);
 
-  auto sender = output::UdpSender::open(output::sender_options(config.alarm));
+  auto sender = output::UdpSender::open(wiring::sender_options(config.alarm));
   if (!sender) {
     error = "alarm.destinations: " + sender.error().message;
     return nullptr;

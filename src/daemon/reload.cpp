@@ -11,6 +11,7 @@
 #include "ugvwatch/config/changes.hpp"
 #include "ugvwatch/config/load.hpp"
 #include "ugvwatch/daemon/daemon.hpp"
+#include "ugvwatch/wiring/alarm_options.hpp"
 
 namespace ugvwatch::daemon {
 
@@ -94,7 +95,7 @@ std::string build_parts(Components& c, const config::Config& next, const ReloadP
     if (!parts.stages) return error;
   }
   if (plan.output) {
-    auto opened = output::UdpSender::open(output::sender_options(next.alarm));
+    auto opened = output::UdpSender::open(wiring::sender_options(next.alarm));
     if (!opened) return "alarm.destinations: " + opened.error().message;
     parts.sender = std::move(opened).value();
   }

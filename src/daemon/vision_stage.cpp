@@ -6,7 +6,7 @@
 
 namespace ugvwatch::daemon {
 
-VisionStage::VisionStage(std::unique_ptr<vision::VisionDetector> detector, config::CalibrationSettings calibration,
+VisionStage::VisionStage(std::unique_ptr<vision::VisionDetector> detector, vision::CameraGeometry calibration,
                          int extra_threads)
     : detector_(std::move(detector)),
       calibration_(std::move(calibration)),

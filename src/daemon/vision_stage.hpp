@@ -38,7 +38,7 @@ namespace ugvwatch::daemon {
 class VisionStage final : public pipeline::CameraStage {
  public:
   // `detector` is for frames of the calibration's size; `calibration` is what it was made from.
-  VisionStage(std::unique_ptr<vision::VisionDetector> detector, config::CalibrationSettings calibration,
+  VisionStage(std::unique_ptr<vision::VisionDetector> detector, vision::CameraGeometry calibration,
               int extra_threads);
   ~VisionStage() override;
   VisionStage(const VisionStage&) = delete;
@@ -57,7 +57,7 @@ class VisionStage final : public pipeline::CameraStage {
   const vision::VisionDetector* detector_for(cv::Size size);
 
   std::unique_ptr<vision::VisionDetector> detector_;
-  config::CalibrationSettings calibration_;
+  vision::CameraGeometry calibration_;
   std::unique_ptr<vision::VisionDetector> scaled_;  // for the last accepted size other than detector_'s
   std::optional<cv::Size> refused_;                 // the last refused size (pipeline thread only)
   const vision::VisionDetector* active_ = nullptr;  // the current job's detector

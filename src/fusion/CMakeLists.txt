@@ -1,1 +1,1 @@
-ugvwatch_add_module(ugvwatch_fusion SOURCES fusion.cpp PUBLIC_LIBS ugvwatch_config)
+ugvwatch_add_module(ugvwatch_fusion SOURCES fusion.cpp)

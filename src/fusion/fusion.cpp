@@ -4,14 +4,14 @@
 
 namespace ugvwatch::fusion {
 
-double fuse(config::FusionRule rule, double p_laser, std::optional<double> p_camera) {
+double fuse(FusionRule rule, double p_laser, std::optional<double> p_camera) {
   if (!p_camera) return p_laser;
   const double l = std::clamp(p_laser, 0.0, 1.0);
   const double c = std::clamp(*p_camera, 0.0, 1.0);
   switch (rule) {
-    case config::FusionRule::max: return std::max(l, c);
-    case config::FusionRule::mean: return (l + c) / 2.0;
-    case config::FusionRule::bayes: {
+    case FusionRule::max: return std::max(l, c);
+    case FusionRule::mean: return (l + c) / 2.0;
+    case FusionRule::bayes: {
       // Eq. 8–9: the product of the "person" likelihoods over the sum over both states.
       const double person = l * c;
       const double nobody = (1.0 - l) * (1.0 - c);

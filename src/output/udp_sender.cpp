@@ -94,14 +94,6 @@ Resolution resolve_with_getaddrinfo(const config::HostPort& endpoint) {
   return result;
 }
 
-UdpSenderOptions sender_options(const config::AlarmSettings& alarm) {
-  UdpSenderOptions options;
-  options.destinations = alarm.destinations;
-  options.multicast_ttl = alarm.multicast_ttl;
-  options.multicast_interface = alarm.multicast_interface;
-  return options;
-}
-
 class UdpSender::Impl {
  public:
   struct Destination {

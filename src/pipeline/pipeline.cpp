@@ -18,7 +18,7 @@ constexpr std::size_t kReplayLookahead = 4;
 
 // Preallocates every slot's buffers, so that no copy into the queue allocates after start.
 template <typename T, typename Prepare>
-void prepare_slots(SpscPoolQueue<T>& queue, Prepare prepare) {
+void prepare_slots(common::SpscPoolQueue<T>& queue, Prepare prepare) {
   std::vector<T*> taken;
   while (T* slot = queue.try_acquire()) {
     prepare(*slot);
@@ -163,19 +163,19 @@ void Pipeline::shed() {
   if (options_.timing == Timing::replay || sync_.waiting_scans() <= 1) return;
   last_shed_mono_ns_ = monotonic_ns();
   switch (options_.shed_policy) {
-    case config::ShedPolicy::drop_oldest:
+    case ShedPolicy::drop_oldest:
       while (sync_.waiting_scans() > 1) {
         sync_.release_head();  // unprocessed: shed
         ++scans_shed_;
       }
       break;
-    case config::ShedPolicy::drop_newest:
+    case ShedPolicy::drop_newest:
       while (sync_.waiting_scans() > 1) {
         sync_.drop_tail();
         ++scans_shed_;
       }
       break;
-    case config::ShedPolicy::laser_only:
+    case ShedPolicy::laser_only:
       backlog_left_ = std::max(backlog_left_, sync_.waiting_scans() - 1);
       break;
   }

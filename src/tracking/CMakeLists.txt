@@ -9,6 +9,6 @@ ugvwatch_add_module(ugvwatch_tracking
     constant_velocity_filter.cpp
     tracker.cpp
     clear_mot.cpp
-  PUBLIC_LIBS Eigen3::Eigen ugvwatch_config)
+  PUBLIC_LIBS Eigen3::Eigen)
 
 add_subdirectory(evaluation)

@@ -24,16 +24,6 @@ void require_at_least_one(int value, const char* name) {
 
 }  // namespace
 
-TrackerParams tracker_params(const config::TrackingSettings& settings) {
-  TrackerParams p;
-  p.gate_distance_m = settings.gate_distance;
-  p.confirm_hits = settings.confirm_hits;
-  p.delete_misses = settings.delete_misses;
-  p.process_noise_mps2 = settings.process_noise;
-  p.measurement_noise_m = settings.measurement_noise;
-  return p;
-}
-
 void validate(const TrackerParams& p) {
   require_positive(p.gate_distance_m, "gate_distance");
   require_at_least_one(p.confirm_hits, "confirm_hits");

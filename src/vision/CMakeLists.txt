@@ -13,7 +13,7 @@ ugvwatch_add_module(ugvwatch_vision
     vision_detector.cpp
     frame_size.cpp
     svm_training.cpp
-  PUBLIC_LIBS ugvwatch_config ugvwatch_laser Eigen3::Eigen opencv_core opencv_imgproc opencv_objdetect
+  PUBLIC_LIBS ugvwatch_laser Eigen3::Eigen opencv_core opencv_imgproc opencv_objdetect
   PRIVATE_LIBS ugvwatch_common opencv_ml opencv_imgcodecs)
 add_subdirectory(synthesis)
 # The HOG's row loops are the vision stage's hot path; -O3 lets GCC vectorise them (-O2's cost

@@ -15,7 +15,7 @@ void require_finite(double value, const char* field) {
 
 }  // namespace
 
-CameraModel::CameraModel(const config::CalibrationSettings& c, cv::Size image_size)
+CameraModel::CameraModel(const CameraGeometry& c, cv::Size image_size)
     : fx_(c.fx),
       fy_(c.fy),
       cx_(c.cx),

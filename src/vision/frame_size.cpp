@@ -32,8 +32,8 @@ FrameSizeVerdict judge_frame_size(cv::Size calibration, cv::Size frame) {
   return verdict;
 }
 
-config::CalibrationSettings scale_calibration(const config::CalibrationSettings& calibration, FrameScale scale) {
-  config::CalibrationSettings out = calibration;
+CameraGeometry scale_calibration(const CameraGeometry& calibration, FrameScale scale) {
+  CameraGeometry out = calibration;
   const double s = scale.factor();
   out.fx = calibration.fx * s;
   out.fy = calibration.fy * s;

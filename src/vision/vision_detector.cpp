@@ -5,24 +5,6 @@
 
 namespace ugvwatch::vision {
 
-VisionOptions VisionOptions::from_settings(const config::VisionSettings& s) {
-  if (s.window_px[0] != hog_window_size.height || s.window_px[1] != hog_window_size.width)
-    throw std::invalid_argument("vision.window_px: only [128, 64] is supported (the paper's HOG window)");
-  VisionOptions o;
-  o.method = s.method;
-  o.fixed_window = {s.fixed_roi[0], s.fixed_roi[1]};
-  o.adaptive.region = {s.roi[0], s.roi[1]};
-  o.adaptive.min_window = {s.min_window[0], s.min_window[1]};
-  o.adaptive.stride_px = s.stride_px;
-  o.adaptive.scale_factor = s.scale_factor;
-  o.adaptive.probability_threshold = s.probability_threshold;
-  o.limits.max_range_m = s.max_range;
-  validate(o.adaptive);
-  if (!(o.fixed_window.height_m > 0.0 && o.fixed_window.width_m > 0.0))
-    throw std::invalid_argument("vision.fixed_roi: both sizes must be positive");
-  return o;
-}
-
 VisionDetector::VisionDetector(CameraModel camera, SvmModel model, VisionOptions options)
     : VisionDetector(std::move(camera), std::make_shared<const HogClassifier>(std::move(model)), options) {}
 
@@ -42,7 +24,7 @@ ClusterVision VisionDetector::locate(const laser::Cluster& cluster) const {
   out.projection = project_cluster(camera_, cluster, options_.limits);
   out.visibility = out.projection.visibility;
   if (!out.projection.seen()) return out;
-  const bool adaptive = options_.method == config::RoiMethod::adaptive;
+  const bool adaptive = options_.method == RoiMethod::adaptive;
   const Roi roi =
       place_roi(camera_, out.projection, adaptive ? options_.adaptive.region : options_.fixed_window);
   out.roi = pixel_rect(roi.rect);
@@ -68,7 +50,7 @@ void VisionDetector::check_frame(const cv::Mat& frame) const {
 void VisionDetector::classify_region(const cv::Mat& frame, ClusterVision& out, RoiWorkspace& ws) const {
   check_frame(frame);
   if (!out.seen()) throw std::invalid_argument("vision: classify_region of a cluster the camera does not see");
-  const bool adaptive = options_.method == config::RoiMethod::adaptive;
+  const bool adaptive = options_.method == RoiMethod::adaptive;
   out.visibility = extract_region(frame, out.roi, ws.region);
   if (!out.seen()) return;
 

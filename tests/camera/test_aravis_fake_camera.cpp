@@ -48,13 +48,13 @@ TEST_CASE("camera: aravis streams from the fake GigE camera, notices it die and 
   REQUIRE(fake->started());
   REQUIRE(test::wait_for([] { return gvcp_answers(); }, 10s));
 
-  config::CameraSettings settings;
-  settings.backend = config::CameraBackend::aravis;
+  camera::CameraOptions settings;
+  settings.backend = camera::BackendKind::aravis;
   settings.id = "127.0.0.1";
   settings.width = 320;
   settings.height = 240;
   settings.fps = 25.0;
-  settings.pixel_format = config::PixelFormat::mono8;
+  settings.pixel_format = camera::PixelFormat::mono8;
   settings.stale_timeout_ms = 300;
   camera::CameraTiming timing;
   timing.lost_after = 1000ms;
@@ -101,8 +101,8 @@ TEST_CASE("camera: a frame callback that throws leaves the aravis driver down wi
   REQUIRE(fake.started());
   REQUIRE(test::wait_for([] { return gvcp_answers(); }, 10s));
 
-  config::CameraSettings settings;
-  settings.backend = config::CameraBackend::aravis;
+  camera::CameraOptions settings;
+  settings.backend = camera::BackendKind::aravis;
   settings.id = "127.0.0.1";
   settings.width = 320;
   settings.height = 240;

@@ -24,14 +24,14 @@ using test::kFakeCamera;
 namespace {
 
 // No exposure_us: automatic exposure, so the driver follows the exposure the camera reports.
-config::CameraSettings fake_camera_settings() {
-  config::CameraSettings settings;
-  settings.backend = config::CameraBackend::aravis;
+camera::CameraOptions fake_camera_settings() {
+  camera::CameraOptions settings;
+  settings.backend = camera::BackendKind::aravis;
   settings.id = "127.0.0.1";
   settings.width = 320;
   settings.height = 240;
   settings.fps = 25.0;
-  settings.pixel_format = config::PixelFormat::mono8;
+  settings.pixel_format = camera::PixelFormat::mono8;
   return settings;
 }
 

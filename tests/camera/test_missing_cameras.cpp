@@ -11,8 +11,8 @@ using namespace std::chrono_literals;
 
 namespace {
 
-config::CameraSettings settings_for(config::CameraBackend backend, std::string id) {
-  config::CameraSettings s;
+camera::CameraOptions settings_for(camera::BackendKind backend, std::string id) {
+  camera::CameraOptions s;
   s.backend = backend;
   s.id = std::move(id);
   return s;
@@ -26,7 +26,7 @@ camera::CameraTiming fast_retries() {
 }
 
 // Starts the camera, waits for several failed opens, and returns the reason of the last "down".
-std::string reason_while_missing(const config::CameraSettings& settings) {
+std::string reason_while_missing(const camera::CameraOptions& settings) {
   test::FrameLog log;
   auto made = camera::make_camera(settings, log.callbacks(), fast_retries());
   REQUIRE(made.ok());
@@ -45,25 +45,25 @@ std::string reason_while_missing(const config::CameraSettings& settings) {
 }  // namespace
 
 TEST_CASE("camera: backend none makes no camera and no error", "[camera][factory]") {
-  auto made = camera::make_camera(settings_for(config::CameraBackend::none, ""), {});
+  auto made = camera::make_camera(settings_for(camera::BackendKind::none, ""), {});
   CHECK(made.ok());
   CHECK(made.camera == nullptr);
 }
 
 TEST_CASE("camera: settings that can never work are refused with the reason", "[camera][factory]") {
-  auto replay = camera::make_camera(settings_for(config::CameraBackend::replay, ""), {});
+  auto replay = camera::make_camera(settings_for(camera::BackendKind::replay, ""), {});
   REQUIRE_FALSE(replay.ok());
   CHECK_THAT(replay.error, Catch::Contains("replay"));
 
-  auto guid = camera::make_camera(settings_for(config::CameraBackend::dc1394, "firefly"), {});
+  auto guid = camera::make_camera(settings_for(camera::BackendKind::dc1394, "firefly"), {});
   REQUIRE_FALSE(guid.ok());
   CHECK_THAT(guid.error, Catch::Contains("dc1394: camera id 'firefly' is not a GUID"));
 
-  auto path = camera::make_camera(settings_for(config::CameraBackend::v4l2, "video0"), {});
+  auto path = camera::make_camera(settings_for(camera::BackendKind::v4l2, "video0"), {});
   REQUIRE_FALSE(path.ok());
   CHECK_THAT(path.error, Catch::Contains("v4l2: camera id 'video0' is not a device path"));
 
-  auto size = settings_for(config::CameraBackend::aravis, "");
+  auto size = settings_for(camera::BackendKind::aravis, "");
   size.width = 0;
   auto bad_size = camera::make_camera(size, {});
   REQUIRE_FALSE(bad_size.ok());
@@ -72,23 +72,23 @@ TEST_CASE("camera: settings that can never work are refused with the reason", "[
 
 TEST_CASE("camera: dc1394 without the camera reports it down and keeps looking", "[camera][dc1394]") {
   // No IIDC camera here (no /dev/fw*, no IIDC USB device): libdc1394 finds an empty bus.
-  const auto reason = reason_while_missing(settings_for(config::CameraBackend::dc1394, "00b09d0100a1b2c3"));
+  const auto reason = reason_while_missing(settings_for(camera::BackendKind::dc1394, "00b09d0100a1b2c3"));
   CHECK_THAT(reason, Catch::StartsWith("dc1394: no camera '00b09d0100a1b2c3' found"));
-  const auto any = reason_while_missing(settings_for(config::CameraBackend::dc1394, ""));
+  const auto any = reason_while_missing(settings_for(camera::BackendKind::dc1394, ""));
   CHECK_THAT(any, Catch::StartsWith("dc1394: no camera found"));
 }
 
 TEST_CASE("camera: v4l2 without the device reports it down and keeps looking", "[camera][v4l2]") {
   const auto reason =
-      reason_while_missing(settings_for(config::CameraBackend::v4l2, "/dev/video-ugvwatch-absent"));
+      reason_while_missing(settings_for(camera::BackendKind::v4l2, "/dev/video-ugvwatch-absent"));
   CHECK_THAT(reason, Catch::StartsWith("v4l2: no camera '/dev/video-ugvwatch-absent' found"));
 }
 
 TEST_CASE("camera: aravis without the camera reports it down and keeps looking", "[camera][aravis]") {
   // 127.0.0.2 is loopback too, but no fake camera listens there (they bind 127.0.0.1).
-  const auto by_address = reason_while_missing(settings_for(config::CameraBackend::aravis, "127.0.0.2"));
+  const auto by_address = reason_while_missing(settings_for(camera::BackendKind::aravis, "127.0.0.2"));
   CHECK_THAT(by_address, Catch::StartsWith("aravis: no camera '127.0.0.2' found"));
   const auto by_name =
-      reason_while_missing(settings_for(config::CameraBackend::aravis, "Nobody-Nothing-0000"));
+      reason_while_missing(settings_for(camera::BackendKind::aravis, "Nobody-Nothing-0000"));
   CHECK_THAT(by_name, Catch::StartsWith("aravis: no camera 'Nobody-Nothing-0000' found"));
 }

@@ -38,8 +38,8 @@ TEST_CASE("camera: v4l2 streams from a capture device when there is one", "[came
     WARN("skipped: no /dev/video* device here and the vivid module could not be loaded");
     return;
   }
-  config::CameraSettings settings;
-  settings.backend = config::CameraBackend::v4l2;
+  camera::CameraOptions settings;
+  settings.backend = camera::BackendKind::v4l2;
   settings.id = device;
   settings.width = 640;
   settings.height = 480;

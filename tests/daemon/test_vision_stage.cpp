@@ -13,6 +13,7 @@
 #include "ugvwatch/vision/svm_model.hpp"
 #include "ugvwatch/vision/vision_detector.hpp"
 #include "vision_stage.hpp"
+#include "ugvwatch/wiring/vision_options.hpp"
 
 using namespace ugvwatch;
 
@@ -40,7 +41,7 @@ TEST_CASE("vision stage: its helper threads leave OpenCV's process-wide thread c
     const cv::Size size(752, 480);
     auto detector = std::make_unique<vision::VisionDetector>(vision::CameraModel(calibration, size),
                                                              vision::default_people_model(),
-                                                             vision::VisionOptions::from_settings({}));
+                                                             wiring::vision_options({}));
     daemon::VisionStage stage(std::move(detector), calibration, 2);
     CHECK(opencv_splits_work());
 
@@ -68,10 +69,10 @@ TEST_CASE("vision stage: a frame paired with a second scan reuses the regions th
   const config::CalibrationSettings calibration;
   const cv::Size size(752, 480);
   auto detector = std::make_unique<vision::VisionDetector>(
-      vision::CameraModel(calibration, size), vision::default_people_model(), vision::VisionOptions::from_settings({}));
+      vision::CameraModel(calibration, size), vision::default_people_model(), wiring::vision_options({}));
   // A second detector of the same settings, never reusing anything: what each result must be.
   const vision::VisionDetector reference(vision::CameraModel(calibration, size), vision::default_people_model(),
-                                         vision::VisionOptions::from_settings({}));
+                                         wiring::vision_options({}));
   daemon::VisionStage stage(std::move(detector), calibration, 1);
 
   Frame frame;

@@ -16,6 +16,7 @@
 #include "ugvwatch/sim/scene_camera.hpp"
 #include "ugvwatch/sim/scene_simulator.hpp"
 #include "ugvwatch/wiring/laser_options.hpp"
+#include "ugvwatch/wiring/vision_options.hpp"
 
 namespace ev = ugvwatch::evaluation;
 using namespace ugvwatch;
@@ -36,7 +37,7 @@ ev::FusionSetup setup(std::size_t threads) {
   s.segmentation = wiring::segmentation_params(defaults.segmentation);
   s.calibration = defaults.calibration;
   s.frame_size = {defaults.camera.width, defaults.camera.height};
-  s.vision = vision::VisionOptions::from_settings(defaults.vision);
+  s.vision = wiring::vision_options(defaults.vision);
   s.sprites = sprites();
   s.threads = threads;
   return s;

@@ -2,7 +2,7 @@
 
 #include "ugvwatch/fusion/fusion.hpp"
 
-using ugvwatch::config::FusionRule;
+using ugvwatch::fusion::FusionRule;
 using ugvwatch::fusion::fuse;
 
 TEST_CASE("fusion: the three rules on hand-computed values", "[fusion]") {

@@ -78,7 +78,7 @@ TEST_CASE("pipeline: a confirmed alarm comes k - 1 scans after the first human, 
   const auto run = [](pipeline::AlarmConfirmationOptions confirm) {
     pipeline::PipelineOptions options;
     options.alarm_confirmation = confirm;
-    options.zone = config::AlarmZone{-30.0, 30.0, -30.0, 30.0};  // the whole gym
+    options.zone = pipeline::AlarmZone{-30.0, 30.0, -30.0, 30.0};  // the whole gym
     return test::replayed_cycles(options, sim::ScenarioKind::gym_static, 5, 40);
   };
   const auto plain = run({});

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "ugvwatch/common/clock.hpp"
+#include "ugvwatch/config/config.hpp"
 #include "ugvwatch/laser/model_io.hpp"
 #include "ugvwatch/pipeline/pipeline.hpp"
 #include "ugvwatch/sim/scene_simulator.hpp"
@@ -44,7 +45,7 @@ struct Outcome {
 };
 
 // 3 s of scans at 40 Hz into a pipeline whose every cycle takes an extra 60 ms.
-Outcome run(config::ShedPolicy policy) {
+Outcome run(pipeline::ShedPolicy policy) {
   auto model = laser::load_model(std::string(UGVWATCH_SOURCE_DIR) + "/models/laser-model-sim.txt");
   pipeline::PipelineOptions options;
   options.shed_policy = policy;
@@ -76,7 +77,7 @@ Outcome run(config::ShedPolicy policy) {
 }  // namespace
 
 TEST_CASE("pipeline: a slow pipeline sheds by the configured rule instead of building a backlog", "[pipeline][shed]") {
-  for (const auto policy : {config::ShedPolicy::drop_oldest, config::ShedPolicy::drop_newest}) {
+  for (const auto policy : {pipeline::ShedPolicy::drop_oldest, pipeline::ShedPolicy::drop_newest}) {
     INFO("policy " << config::to_string(policy));
     const auto out = run(policy);
     // About 1000 / (60 + cycle) cycles a second were possible, a third of the scans: the rest shed.
@@ -89,7 +90,7 @@ TEST_CASE("pipeline: a slow pipeline sheds by the configured rule instead of bui
     for (std::size_t i = 1; i < out.processed.size(); ++i) CHECK(out.processed[i] > out.processed[i - 1]);
     // No backlog: when the sensor stops, at most the scan in work and the one waiting remain.
     CHECK(out.processed_after_offers_stopped <= 2);
-    if (policy == config::ShedPolicy::drop_oldest) {
+    if (policy == pipeline::ShedPolicy::drop_oldest) {
       // The newest scan is always the one kept: the last one offered is processed.
       CHECK(out.processed.back() == 119);
     }
@@ -171,7 +172,7 @@ struct BacklogOutcome {
 
 // Scan 0 (with its frame) goes into a cycle that is held; scans 1..5 (each with its frame) queue
 // up behind it; then the cycle finishes and the policy meets a backlog of five.
-BacklogOutcome run_with_backlog(config::ShedPolicy policy) {
+BacklogOutcome run_with_backlog(pipeline::ShedPolicy policy) {
   auto model = laser::load_model(std::string(UGVWATCH_SOURCE_DIR) + "/models/laser-model-sim.txt");
   pipeline::PipelineOptions options;
   options.shed_policy = policy;
@@ -220,7 +221,7 @@ std::vector<std::uint64_t> seqs_of(const std::vector<CycleSeen>& cycles) {
 }  // namespace
 
 TEST_CASE("pipeline: drop_oldest skips the queued scans and processes the newest", "[pipeline][shed]") {
-  const auto out = run_with_backlog(config::ShedPolicy::drop_oldest);
+  const auto out = run_with_backlog(pipeline::ShedPolicy::drop_oldest);
   CHECK(seqs_of(out.cycles) == std::vector<std::uint64_t>{0, 5});
   CHECK(out.stats.scans_shed == 4);  // 1..4, the oldest of the backlog
   CHECK(out.stats.vision_shed == 0);
@@ -233,7 +234,7 @@ TEST_CASE("pipeline: drop_oldest skips the queued scans and processes the newest
 
 TEST_CASE("pipeline: drop_newest processes the oldest queued scan and skips those that arrived after it",
           "[pipeline][shed]") {
-  const auto out = run_with_backlog(config::ShedPolicy::drop_newest);
+  const auto out = run_with_backlog(pipeline::ShedPolicy::drop_newest);
   CHECK(seqs_of(out.cycles) == std::vector<std::uint64_t>{0, 1});
   CHECK(out.stats.scans_shed == 4);  // 2..5, the newest of the backlog
   CHECK(out.stats.vision_shed == 0);
@@ -245,7 +246,7 @@ TEST_CASE("pipeline: drop_newest processes the oldest queued scan and skips thos
 }
 
 TEST_CASE("pipeline: laser_only keeps every scan and skips the camera for the queued ones", "[pipeline][shed]") {
-  const auto out = run_with_backlog(config::ShedPolicy::laser_only);
+  const auto out = run_with_backlog(pipeline::ShedPolicy::laser_only);
   REQUIRE(seqs_of(out.cycles) == std::vector<std::uint64_t>{0, 1, 2, 3, 4, 5});
   CHECK(out.stats.scans_shed == 0);
   CHECK(out.stats.vision_shed == 4);

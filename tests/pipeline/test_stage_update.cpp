@@ -59,7 +59,7 @@ TEST_CASE("pipeline: an update given while scans flow applies between two cycles
       for (int i = 0; i < 5000 && sink.count() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
       // Nothing can be a human at a threshold above 1; a new detector of the same model beside it.
       pipeline::StageUpdate update;
-      update.decision = pipeline::DecisionSettings{config::FusionRule::max, 1.01, 1.01, {}, {}, {}};
+      update.decision = pipeline::DecisionSettings{fusion::FusionRule::max, 1.01, 1.01, {}, {}, {}};
       update.laser = simulator_detector();
       update.also = [&] { applied_at = sink.count(); };
       p.update_between_cycles(std::move(update));
@@ -99,11 +99,11 @@ TEST_CASE("pipeline: two updates given before the thread takes them merge, the l
   // Not started: both wait, then the thread's first pass applies them together.
   std::vector<int> order;
   pipeline::StageUpdate first;
-  first.decision = pipeline::DecisionSettings{config::FusionRule::max, 1.01, 1.01, {}, {}, {}};
+  first.decision = pipeline::DecisionSettings{fusion::FusionRule::max, 1.01, 1.01, {}, {}, {}};
   first.also = [&] { order.push_back(1); };
   p.update_between_cycles(std::move(first));
   pipeline::StageUpdate second;
-  second.decision = pipeline::DecisionSettings{config::FusionRule::max, 0.0, 0.0, {}, {}, {}};
+  second.decision = pipeline::DecisionSettings{fusion::FusionRule::max, 0.0, 0.0, {}, {}, {}};
   second.also = [&] { order.push_back(2); };
   p.update_between_cycles(std::move(second));
   CHECK(p.update_pending());
@@ -122,7 +122,7 @@ TEST_CASE("pipeline: two updates given before the thread takes them merge, the l
 
 TEST_CASE("pipeline: the alarm is a human inside the zone, its edges included", "[pipeline][alarm]") {
   // The zone by itself: closed on every side.
-  const config::AlarmZone zone{0.0, 10.0, -5.0, 5.0};
+  const pipeline::AlarmZone zone{0.0, 10.0, -5.0, 5.0};
   CHECK(zone.contains(10.0, -5.0));
   CHECK(zone.contains(0.0, 5.0));
   CHECK_FALSE(zone.contains(10.001, 0.0));
@@ -132,7 +132,7 @@ TEST_CASE("pipeline: the alarm is a human inside the zone, its edges included", 
   pipeline::PipelineOptions options;
   // The scene's person stands about (5.5, 8): the zone's edge at y = 8 cuts through the places its
   // cluster is seen at, scan by scan.
-  options.zone = config::AlarmZone{0.0, 30.0, 0.0, 8.0};
+  options.zone = pipeline::AlarmZone{0.0, 30.0, 0.0, 8.0};
   const auto cycles = test::replayed_cycles(options, sim::ScenarioKind::gym_static, 5, 40);
   std::size_t alarms = 0, humans_outside = 0;
   for (const auto& cycle : cycles) {

@@ -5,7 +5,7 @@ ugvwatch_test(test_tracking
     test_constant_velocity_filter.cpp
     test_tracker.cpp
     test_clear_mot.cpp
-  LIBS ugvwatch_tracking)
+  LIBS ugvwatch_tracking ugvwatch_wiring)
 ugvwatch_test(test_tracking_evaluation
   SOURCES test_tracking_evaluation.cpp
   LIBS ugvwatch_tracking_evaluation ugvwatch_wiring

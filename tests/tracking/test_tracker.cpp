@@ -9,6 +9,7 @@
 
 #include "ugvwatch/config/config.hpp"
 #include "ugvwatch/tracking/tracker.hpp"
+#include "ugvwatch/wiring/tracking_options.hpp"
 
 using namespace ugvwatch;
 using namespace ugvwatch::tracking;
@@ -19,7 +20,7 @@ constexpr std::int64_t kPeriodNs = 25'000'000;  // 40 Hz
 constexpr double kPeriodS = 0.025;
 
 TrackerParams default_params() {
-  return tracker_params(config::TrackingSettings{});
+  return wiring::tracker_params(config::TrackingSettings{});
 }
 
 struct Noise {
@@ -403,7 +404,7 @@ TEST_CASE("tracker: the configuration's settings are the tracker's parameters", 
   s.delete_misses = 9;
   s.process_noise = 0.5;
   s.measurement_noise = 0.03;
-  const TrackerParams p = tracker_params(s);
+  const TrackerParams p = wiring::tracker_params(s);
   CHECK(p.gate_distance_m == 1.7);
   CHECK(p.confirm_hits == 4);
   CHECK(p.delete_misses == 9);

@@ -6,6 +6,7 @@
 #include "ugvwatch/laser/model_io.hpp"
 #include "ugvwatch/tracking/tracking_evaluation.hpp"
 #include "ugvwatch/wiring/laser_options.hpp"
+#include "ugvwatch/wiring/tracking_options.hpp"
 
 using namespace ugvwatch;
 using namespace ugvwatch::tracking;
@@ -20,7 +21,7 @@ laser::Model simulator_model() {
 TrackingEvaluationSettings default_settings() {
   const config::Config config;
   TrackingEvaluationSettings s;
-  s.tracker = tracker_params(config.tracking);
+  s.tracker = wiring::tracker_params(config.tracking);
   s.segmentation = wiring::segmentation_params(config.segmentation);
   s.human_threshold = 0.5;  // the simulator model's operating point
   return s;

@@ -29,7 +29,7 @@ TEST_CASE("vision: frames of the calibration's size, or an integer binning of it
 }
 
 TEST_CASE("vision: the scaled intrinsics put a point on the binned pixel that covers it", "[vision][frame_size]") {
-  config::CalibrationSettings c;
+  vision::CameraGeometry c;
   c.fx = 660.0;
   c.fy = 655.0;
   c.cx = 371.3;

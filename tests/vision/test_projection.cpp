@@ -22,7 +22,7 @@ TEST_CASE("vision: projection matches cv::projectPoints with distortion to 1e-6 
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   for (int trial = 0; trial < 20; ++trial) {
-    config::CalibrationSettings c;
+    vision::CameraGeometry c;
     c.fx = 600.0 + 100.0 * unit(rng);
     c.fy = c.fx * (1.0 + 0.02 * unit(rng));
     c.cx = 376.0 + 10.0 * unit(rng);
@@ -66,7 +66,7 @@ TEST_CASE("vision: projection matches cv::projectPoints with distortion to 1e-6 
 
 TEST_CASE("vision: default calibration projects a point ahead to the principal point row offset",
           "[vision][projection]") {
-  const CameraModel camera(config::CalibrationSettings{}, frame_size);
+  const CameraModel camera(vision::CameraGeometry{}, frame_size);
   // (8, 0, 0) in the laser frame is (0, -0.10, 8) in the camera frame: 0.10 m above the axis.
   const auto p = camera.project({8.0, 0.0, 0.0});
   REQUIRE(p.has_value());
@@ -78,7 +78,7 @@ TEST_CASE("vision: default calibration projects a point ahead to the principal p
 
 TEST_CASE("vision: clusters behind the camera, outside the image or too far are not seen",
           "[vision][projection]") {
-  const CameraModel camera(config::CalibrationSettings{}, frame_size);
+  const CameraModel camera(vision::CameraGeometry{}, frame_size);
   const ProjectionLimits limits;  // 1.75 m person, 15.63 m
   CHECK(project_cluster(camera, cluster_at(8.0, 0.0), limits).visibility == Visibility::seen);
   CHECK(project_cluster(camera, cluster_at(-5.0, 0.0), limits).visibility == Visibility::behind_camera);
@@ -90,7 +90,7 @@ TEST_CASE("vision: clusters behind the camera, outside the image or too far are 
 }
 
 TEST_CASE("vision: cluster projection gives ground and head rows of a level camera", "[vision][projection]") {
-  const CameraModel camera(config::CalibrationSettings{}, frame_size);
+  const CameraModel camera(vision::CameraGeometry{}, frame_size);
   const auto p = project_cluster(camera, cluster_at(8.0, 0.0), ProjectionLimits{});
   REQUIRE(p.seen());
   // Hand computation: the centroid is at x = 7.99333 (mean of 7.99, 8.00, 7.99); the ground is 0.70 m
@@ -104,7 +104,7 @@ TEST_CASE("vision: cluster projection gives ground and head rows of a level came
 
 TEST_CASE("vision: a calibration that is not a camera is refused with the field named",
           "[vision][projection]") {
-  config::CalibrationSettings c;
+  vision::CameraGeometry c;
   c.fx = 0.0;
   CHECK_THROWS_WITH(CameraModel(c, frame_size), Catch::Contains("fx"));
   c = {};

@@ -3,6 +3,7 @@
 
 #include "synthetic_fixture.hpp"
 #include "ugvwatch/vision/vision_detector.hpp"
+#include "ugvwatch/wiring/vision_options.hpp"
 
 using namespace ugvwatch;
 using namespace ugvwatch::vision;
@@ -89,7 +90,7 @@ TEST_CASE("vision: regions without a person are rarely called positive", "[visio
 TEST_CASE("vision: the detector reports unseen clusters without P_camera and checks the frame",
           "[vision][detector]") {
   const CameraModel camera(config::CalibrationSettings{}, frame_size);
-  const VisionDetector detector(camera, default_people_model(), VisionOptions::from_settings({}));
+  const VisionDetector detector(camera, default_people_model(), wiring::vision_options({}));
   const cv::Mat frame(frame_size, CV_8UC1, cv::Scalar(90));
   RoiWorkspace ws;
   std::vector<laser::Cluster> clusters{
@@ -113,5 +114,5 @@ TEST_CASE("vision: the detector reports unseen clusters without P_camera and che
   CHECK_THROWS_AS(detector.classify(colour, clusters[3], ws), std::invalid_argument);
   config::VisionSettings odd;
   odd.window_px = {96, 48};
-  CHECK_THROWS_WITH(VisionOptions::from_settings(odd), Catch::Contains("window_px"));
+  CHECK_THROWS_WITH(wiring::vision_options(odd), Catch::Contains("window_px"));
 }

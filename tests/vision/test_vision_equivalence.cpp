@@ -84,7 +84,7 @@ RoiDecision reference_adaptive(const cv::HOGDescriptor& hog, const SvmModel& mod
 
 TEST_CASE("vision: the block-grid HOG keeps the decisions and P_camera of OpenCV's detect on semi-synthetic frames",
           "[vision][semi_synthetic][equivalence]") {
-  const CameraModel camera(config::CalibrationSettings{}, frame_size);
+  const CameraModel camera(vision::CameraGeometry{}, frame_size);
   const synthesis::FrameSynthesizer synth(camera, vision_test::sprite_library(), vision_test::backgrounds());
   const VisionOptions options;
   const VisionDetector detector(camera, default_people_model(), options);

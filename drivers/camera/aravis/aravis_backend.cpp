@@ -45,25 +45,25 @@ std::string take_message(GError*& error) {
 }
 
 // GenICam PixelFormat entries for each configured format, the SFNC name first, then older names.
-std::vector<const char*> genicam_names(config::PixelFormat format) {
+std::vector<const char*> genicam_names(PixelFormat format) {
   switch (format) {
-    case config::PixelFormat::mono8:
+    case PixelFormat::mono8:
       return {"Mono8"};
-    case config::PixelFormat::mono16:
+    case PixelFormat::mono16:
       return {"Mono16"};
-    case config::PixelFormat::rgb8:
+    case PixelFormat::rgb8:
       return {"RGB8", "RGB8Packed"};
-    case config::PixelFormat::bgr8:
+    case PixelFormat::bgr8:
       return {"BGR8", "BGR8Packed"};
-    case config::PixelFormat::yuyv:
+    case PixelFormat::yuyv:
       return {"YUV422_8", "YUV422_YUYV_Packed"};
-    case config::PixelFormat::bayer_rggb8:
+    case PixelFormat::bayer_rggb8:
       return {"BayerRG8"};
-    case config::PixelFormat::bayer_grbg8:
+    case PixelFormat::bayer_grbg8:
       return {"BayerGR8"};
-    case config::PixelFormat::bayer_gbrg8:
+    case PixelFormat::bayer_gbrg8:
       return {"BayerGB8"};
-    case config::PixelFormat::bayer_bggr8:
+    case PixelFormat::bayer_bggr8:
       return {"BayerBG8"};
   }
   return {};
@@ -279,7 +279,7 @@ class Releaser {
 // range, is a warning: the camera still streams with what it has.
 class Configurator {
  public:
-  Configurator(ArvCamera* camera, const config::CameraSettings& settings, std::string label)
+  Configurator(ArvCamera* camera, const CameraOptions& settings, std::string label)
       : camera_(camera), settings_(settings), label_(std::move(label)) {}
 
   void apply() {
@@ -310,7 +310,7 @@ class Configurator {
     }
     const char* current = arv_camera_get_pixel_format_as_string(camera_, &error);
     const std::string current_name = current != nullptr ? escape_bytes(current) : take_message(error);
-    warn(fmt::format("pixel format {} not offered; keeping {}", config::to_string(settings_.pixel_format),
+    warn(fmt::format("pixel format {} not offered; keeping {}", pixel_format_name(settings_.pixel_format),
                      current_name));
   }
 
@@ -417,7 +417,7 @@ class Configurator {
   }
 
   ArvCamera* camera_;
-  const config::CameraSettings& settings_;
+  const CameraOptions& settings_;
   std::string label_;
 };
 
@@ -554,7 +554,7 @@ class AravisOpenCamera final : public OpenCamera {
 
 class AravisBackend final : public CameraBackend {
  public:
-  explicit AravisBackend(config::CameraSettings settings) : settings_(std::move(settings)) {}
+  explicit AravisBackend(CameraOptions settings) : settings_(std::move(settings)) {}
 
   [[nodiscard]] std::string_view name() const override { return kName; }
 
@@ -619,7 +619,7 @@ class AravisBackend final : public CameraBackend {
   }
 
  private:
-  config::CameraSettings settings_;
+  CameraOptions settings_;
   // Shared with the open cameras, which hand it what they cannot release at once; the last owner
   // to go (normally the backend, after the driver thread has closed its camera) joins it.
   std::shared_ptr<Releaser> releaser_ = std::make_shared<Releaser>();
@@ -627,7 +627,7 @@ class AravisBackend final : public CameraBackend {
 
 }  // namespace
 
-std::unique_ptr<CameraBackend> make_aravis_backend(const config::CameraSettings& settings) {
+std::unique_ptr<CameraBackend> make_aravis_backend(const CameraOptions& settings) {
   return std::make_unique<AravisBackend>(settings);
 }
 

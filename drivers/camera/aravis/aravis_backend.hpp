@@ -4,12 +4,12 @@
 #include <memory>
 
 #include "ugvwatch/camera/camera_backend.hpp"
-#include "ugvwatch/config/config.hpp"
+#include "ugvwatch/camera/camera_options.hpp"
 
 namespace ugvwatch::camera {
 
 // `settings.id`: an IPv4 address, an Aravis device id ("Vendor-Model-Serial"), or "" for the first
 // camera Aravis finds.
-std::unique_ptr<CameraBackend> make_aravis_backend(const config::CameraSettings& settings);
+std::unique_ptr<CameraBackend> make_aravis_backend(const CameraOptions& settings);
 
 }  // namespace ugvwatch::camera

@@ -34,35 +34,35 @@ constexpr std::string_view kName = "dc1394";
 constexpr std::uint32_t kDmaBuffers = 8;
 constexpr std::int64_t kExposureRefreshNs = 1'000'000'000;
 
-std::vector<dc1394color_coding_t> wanted_codings(config::PixelFormat format) {
+std::vector<dc1394color_coding_t> wanted_codings(PixelFormat format) {
   switch (format) {
-    case config::PixelFormat::mono8:
+    case PixelFormat::mono8:
       return {DC1394_COLOR_CODING_MONO8};
-    case config::PixelFormat::mono16:
+    case PixelFormat::mono16:
       return {DC1394_COLOR_CODING_MONO16, DC1394_COLOR_CODING_MONO8};
-    case config::PixelFormat::rgb8:
-    case config::PixelFormat::bgr8:
+    case PixelFormat::rgb8:
+    case PixelFormat::bgr8:
       return {DC1394_COLOR_CODING_RGB8, DC1394_COLOR_CODING_MONO8};
-    case config::PixelFormat::yuyv:
+    case PixelFormat::yuyv:
       return {DC1394_COLOR_CODING_YUV422, DC1394_COLOR_CODING_MONO8};
-    case config::PixelFormat::bayer_rggb8:
-    case config::PixelFormat::bayer_grbg8:
-    case config::PixelFormat::bayer_gbrg8:
-    case config::PixelFormat::bayer_bggr8:
+    case PixelFormat::bayer_rggb8:
+    case PixelFormat::bayer_grbg8:
+    case PixelFormat::bayer_gbrg8:
+    case PixelFormat::bayer_bggr8:
       return {DC1394_COLOR_CODING_RAW8, DC1394_COLOR_CODING_MONO8};
   }
   return {DC1394_COLOR_CODING_MONO8};
 }
 
-std::optional<SourceFormat> bayer_format(config::PixelFormat format) {
+std::optional<SourceFormat> bayer_format(PixelFormat format) {
   switch (format) {
-    case config::PixelFormat::bayer_rggb8:
+    case PixelFormat::bayer_rggb8:
       return SourceFormat::bayer_rggb8;
-    case config::PixelFormat::bayer_grbg8:
+    case PixelFormat::bayer_grbg8:
       return SourceFormat::bayer_grbg8;
-    case config::PixelFormat::bayer_gbrg8:
+    case PixelFormat::bayer_gbrg8:
       return SourceFormat::bayer_gbrg8;
-    case config::PixelFormat::bayer_bggr8:
+    case PixelFormat::bayer_bggr8:
       return SourceFormat::bayer_bggr8;
     default:
       return std::nullopt;
@@ -90,7 +90,7 @@ std::string error_text(dc1394error_t e) {
 
 class Dc1394OpenCamera final : public OpenCamera {
  public:
-  Dc1394OpenCamera(const config::CameraSettings& settings) : settings_(settings) {}
+  Dc1394OpenCamera(const CameraOptions& settings) : settings_(settings) {}
 
   ~Dc1394OpenCamera() override {
     if (camera_ != nullptr) {
@@ -233,7 +233,7 @@ class Dc1394OpenCamera final : public OpenCamera {
       }
     }
     warn(fmt::format("no video mode {}x{} {}; keeping the current mode", settings_.width, settings_.height,
-                     config::to_string(settings_.pixel_format)));
+                     pixel_format_name(settings_.pixel_format)));
   }
 
   void fixed_frame_rate(dc1394video_mode_t mode) {
@@ -365,7 +365,7 @@ class Dc1394OpenCamera final : public OpenCamera {
     result.kind = GrabResult::Kind::frame;
   }
 
-  const config::CameraSettings& settings_;
+  const CameraOptions& settings_;
   dc1394_t* context_ = nullptr;
   dc1394camera_t* camera_ = nullptr;
   std::string label_;
@@ -380,7 +380,7 @@ class Dc1394OpenCamera final : public OpenCamera {
 
 class Dc1394Backend final : public CameraBackend {
  public:
-  explicit Dc1394Backend(config::CameraSettings settings) : settings_(std::move(settings)) {}
+  explicit Dc1394Backend(CameraOptions settings) : settings_(std::move(settings)) {}
   [[nodiscard]] std::string_view name() const override { return kName; }
 
   OpenResult open(const std::atomic<bool>& /*stop_requested*/) override {
@@ -391,12 +391,12 @@ class Dc1394Backend final : public CameraBackend {
   }
 
  private:
-  config::CameraSettings settings_;
+  CameraOptions settings_;
 };
 
 }  // namespace
 
-std::unique_ptr<CameraBackend> make_dc1394_backend(const config::CameraSettings& settings) {
+std::unique_ptr<CameraBackend> make_dc1394_backend(const CameraOptions& settings) {
   return std::make_unique<Dc1394Backend>(settings);
 }
 

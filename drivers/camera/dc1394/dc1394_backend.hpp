@@ -7,7 +7,7 @@
 #include <string_view>
 
 #include "ugvwatch/camera/camera_backend.hpp"
-#include "ugvwatch/config/config.hpp"
+#include "ugvwatch/camera/camera_options.hpp"
 
 namespace ugvwatch::camera {
 
@@ -15,6 +15,6 @@ namespace ugvwatch::camera {
 std::optional<std::uint64_t> parse_dc1394_guid(std::string_view text);
 
 // `settings.id`: the camera's GUID, or "" for the first camera on the bus.
-std::unique_ptr<CameraBackend> make_dc1394_backend(const config::CameraSettings& settings);
+std::unique_ptr<CameraBackend> make_dc1394_backend(const CameraOptions& settings);
 
 }  // namespace ugvwatch::camera

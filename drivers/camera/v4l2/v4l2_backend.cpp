@@ -72,7 +72,7 @@ struct MappedBuffer {
 
 class V4l2OpenCamera final : public OpenCamera {
  public:
-  V4l2OpenCamera(std::string path, const config::CameraSettings& settings)
+  V4l2OpenCamera(std::string path, const CameraOptions& settings)
       : path_(std::move(path)), settings_(settings) {}
 
   ~V4l2OpenCamera() override {
@@ -333,7 +333,7 @@ class V4l2OpenCamera final : public OpenCamera {
   }
 
   std::string path_;
-  const config::CameraSettings& settings_;
+  const CameraOptions& settings_;
   int fd_ = -1;
   std::string card_;
   bool streaming_ = false;
@@ -353,7 +353,7 @@ class V4l2OpenCamera final : public OpenCamera {
 
 class V4l2Backend final : public CameraBackend {
  public:
-  explicit V4l2Backend(config::CameraSettings settings) : settings_(std::move(settings)) {}
+  explicit V4l2Backend(CameraOptions settings) : settings_(std::move(settings)) {}
   [[nodiscard]] std::string_view name() const override { return kName; }
 
   OpenResult open(const std::atomic<bool>& /*stop_requested*/) override {
@@ -379,12 +379,12 @@ class V4l2Backend final : public CameraBackend {
   }
 
  private:
-  config::CameraSettings settings_;
+  CameraOptions settings_;
 };
 
 }  // namespace
 
-std::unique_ptr<CameraBackend> make_v4l2_backend(const config::CameraSettings& settings) {
+std::unique_ptr<CameraBackend> make_v4l2_backend(const CameraOptions& settings) {
   return std::make_unique<V4l2Backend>(settings);
 }
 

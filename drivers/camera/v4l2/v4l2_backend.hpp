@@ -4,11 +4,11 @@
 #include <memory>
 
 #include "ugvwatch/camera/camera_backend.hpp"
-#include "ugvwatch/config/config.hpp"
+#include "ugvwatch/camera/camera_options.hpp"
 
 namespace ugvwatch::camera {
 
 // `settings.id`: a device path such as /dev/video0, or "" for the first capture device.
-std::unique_ptr<CameraBackend> make_v4l2_backend(const config::CameraSettings& settings);
+std::unique_ptr<CameraBackend> make_v4l2_backend(const CameraOptions& settings);
 
 }  // namespace ugvwatch::camera

@@ -13,7 +13,7 @@
 #include <string_view>
 
 #include "ugvwatch/common/sensor_state.hpp"
-#include "ugvwatch/config/config.hpp"
+#include "ugvwatch/camera/camera_options.hpp"
 #include "ugvwatch/frame.hpp"
 
 namespace ugvwatch::camera {
@@ -77,7 +77,7 @@ struct CameraOrError {
 // never work (an id of the wrong form, the "replay" backend, which is no device: see
 // make_recorded_camera); a camera that is merely absent is not an error here: the driver reports it as
 // "down" and keeps looking.
-CameraOrError make_camera(const config::CameraSettings& settings, CameraCallbacks callbacks,
+CameraOrError make_camera(const CameraOptions& settings, CameraCallbacks callbacks,
                           const CameraTiming& timing = {});
 
 }  // namespace ugvwatch::camera

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "ugvwatch/frame.hpp"
-#include "ugvwatch/pipeline/spsc_pool_queue.hpp"
+#include "ugvwatch/common/spsc_pool_queue.hpp"
 #include "ugvwatch/replay/recording_writer.hpp"
 
 namespace ugvwatch::camera {
@@ -55,7 +55,7 @@ class CameraRecorder {
   void write_loop();
 
   replay::RecordingWriter& writer_;
-  pipeline::SpscPoolQueue<Slot> queue_;
+  common::SpscPoolQueue<Slot> queue_;
   std::atomic<bool> stopping_{false};
   std::atomic<std::uint64_t> frames_{0};
   std::atomic<std::uint64_t> overflows_{0};

@@ -1,7 +1,9 @@
 // Every setting of ugvwatchd, grouped as in the TOML file (one struct per [section]). Defaults are
 // the values of Fotiadis et al., Sensors 2013, where the paper gives one; docs/configuration.md
 // lists each key with its unit, range and meaning. A default-constructed Config is the
-// configuration the daemon runs with when the file sets nothing.
+// configuration the daemon runs with when the file sets nothing. Sections that a module takes
+// whole are that module's own types (camera::CameraOptions, vision::CameraGeometry, the enums);
+// the rest is mapped to each module's options in src/wiring.
 #pragma once
 
 #include <array>
@@ -10,7 +12,13 @@
 #include <string_view>
 #include <vector>
 
+#include "ugvwatch/camera/camera_options.hpp"
 #include "ugvwatch/config/address.hpp"
+#include "ugvwatch/fusion/fusion_rule.hpp"
+#include "ugvwatch/pipeline/alarm_zone.hpp"
+#include "ugvwatch/pipeline/shed_policy.hpp"
+#include "ugvwatch/vision/camera_geometry.hpp"
+#include "ugvwatch/vision/roi_method.hpp"
 
 namespace ugvwatch::config {
 
@@ -38,55 +46,10 @@ struct LaserSettings {
   friend bool operator==(const LaserSettings&, const LaserSettings&) = default;
 };
 
-enum class CameraBackend { dc1394, aravis, v4l2, replay, none };
-enum class PixelFormat {
-  mono8,
-  mono16,
-  rgb8,
-  bgr8,
-  yuyv,
-  bayer_rggb8,
-  bayer_grbg8,
-  bayer_gbrg8,
-  bayer_bggr8
-};
-
-struct CameraSettings {
-  CameraBackend backend = CameraBackend::dc1394;
-  std::string id;  // GUID, Aravis device id or IP, V4L2 device path; "" = first camera found
-  int width = 752;
-  int height = 480;
-  double fps = 60.0;
-  PixelFormat pixel_format = PixelFormat::mono8;
-  std::optional<double> exposure_us;  // nullopt = "auto"
-  std::optional<double> gain_db;      // nullopt = "auto"
-  int stale_timeout_ms = 500;         // no frame for this long: camera "stale"
-  friend bool operator==(const CameraSettings&, const CameraSettings&) = default;
-};
-
-// Extrinsics map a point from the laser frame (REP-103: x forward, y left, z up, metres) into the
-// camera's optical frame (x right, y down, z forward): p_camera = rotation * p_laser + translation.
-// Intrinsics and distortion are OpenCV's pinhole model (k1 k2 p1 p2 k3).
-struct CalibrationSettings {
-  // Firefly MV, 752x480, 59 deg horizontal field of view: fx = 376 / tan(29.5 deg).
-  double fx = 664.6;
-  double fy = 664.6;
-  double cx = 376.0;
-  double cy = 240.0;
-  double k1 = 0.0;
-  double k2 = 0.0;
-  double k3 = 0.0;
-  double p1 = 0.0;
-  double p2 = 0.0;
-  // Row-major. The default is a camera looking along the laser's x axis, level with it.
-  std::array<double, 9> rotation{0.0, -1.0, 0.0,   //
-                                 0.0, 0.0,  -1.0,  //
-                                 1.0, 0.0,  0.0};
-  // The camera 0.10 m below the laser (the laser origin is 0.10 m "up", -y, in the camera frame).
-  std::array<double, 3> translation{0.0, -0.10, 0.0};
-  double mount_height = 0.70;  // laser scan plane above the ground, m (upper-leg height)
-  friend bool operator==(const CalibrationSettings&, const CalibrationSettings&) = default;
-};
+using CameraBackend = camera::BackendKind;
+using PixelFormat = camera::PixelFormat;
+using CameraSettings = camera::CameraOptions;
+using CalibrationSettings = vision::CameraGeometry;
 
 struct SegmentationSettings {
   double jump_distance = 0.30;   // T_delta, m: larger gap between consecutive points starts a cluster
@@ -123,7 +86,7 @@ struct LaserModelSettings {
   friend bool operator==(const LaserModelSettings&, const LaserModelSettings&) = default;
 };
 
-enum class RoiMethod { fixed, adaptive };
+using RoiMethod = vision::RoiMethod;
 
 // Metric sizes are {height, width} in metres; pixel sizes {height, width} in pixels.
 struct VisionSettings {
@@ -144,7 +107,7 @@ struct VisionSettings {
   friend bool operator==(const VisionSettings&, const VisionSettings&) = default;
 };
 
-enum class FusionRule { max, mean, bayes };
+using FusionRule = fusion::FusionRule;
 
 struct FusionSettings {
   FusionRule rule = FusionRule::mean;
@@ -165,17 +128,7 @@ struct TrackingSettings {
   friend bool operator==(const TrackingSettings&, const TrackingSettings&) = default;
 };
 
-// Axis-aligned rectangle in the laser frame (REP-103), metres.
-struct AlarmZone {
-  double x_min = 0.0;
-  double x_max = 10.0;
-  double y_min = -5.0;
-  double y_max = 5.0;
-  [[nodiscard]] bool contains(double x, double y) const {
-    return x >= x_min && x <= x_max && y >= y_min && y <= y_max;
-  }
-  friend bool operator==(const AlarmZone&, const AlarmZone&) = default;
-};
+using AlarmZone = pipeline::AlarmZone;
 
 struct AlarmSettings {
   std::vector<UdpDestination> destinations{
@@ -193,7 +146,7 @@ struct AlarmSettings {
   friend bool operator==(const AlarmSettings&, const AlarmSettings&) = default;
 };
 
-enum class ShedPolicy { drop_oldest, drop_newest, laser_only };
+using ShedPolicy = pipeline::ShedPolicy;
 
 struct PipelineSettings {
   int workers = 2;

@@ -5,10 +5,10 @@
 
 #include <optional>
 
-#include "ugvwatch/config/config.hpp"
+#include "ugvwatch/fusion/fusion_rule.hpp"
 
 namespace ugvwatch::fusion {
 
-[[nodiscard]] double fuse(config::FusionRule rule, double p_laser, std::optional<double> p_camera);
+[[nodiscard]] double fuse(FusionRule rule, double p_laser, std::optional<double> p_camera);
 
 }  // namespace ugvwatch::fusion

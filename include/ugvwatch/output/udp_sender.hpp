@@ -18,7 +18,6 @@
 #include <vector>
 
 #include "ugvwatch/config/address.hpp"
-#include "ugvwatch/config/config.hpp"
 #include "ugvwatch/output/result.hpp"
 #include "ugvwatch/output/socket_address.hpp"
 
@@ -44,9 +43,6 @@ struct UdpSenderOptions {
   std::chrono::milliseconds resolve_retry_interval{5000};
   Resolver resolver;  // empty: resolve_with_getaddrinfo
 };
-
-// The alarm settings of the configuration as sender options.
-[[nodiscard]] UdpSenderOptions sender_options(const config::AlarmSettings& alarm);
 
 struct DestinationStats {
   std::string destination;   // as configured, "HOST:PORT"

@@ -28,14 +28,16 @@
 #include <vector>
 
 #include "ugvwatch/common/sensor_state.hpp"
-#include "ugvwatch/config/config.hpp"
 #include "ugvwatch/frame.hpp"
+#include "ugvwatch/fusion/fusion_rule.hpp"
 #include "ugvwatch/laser/laser_detector.hpp"
 #include "ugvwatch/pipeline/alarm_confirmation.hpp"
+#include "ugvwatch/pipeline/alarm_zone.hpp"
 #include "ugvwatch/pipeline/human_hysteresis.hpp"
 #include "ugvwatch/pipeline/cycle.hpp"
 #include "ugvwatch/pipeline/scan_frame_synchronizer.hpp"
-#include "ugvwatch/pipeline/spsc_pool_queue.hpp"
+#include "ugvwatch/pipeline/shed_policy.hpp"
+#include "ugvwatch/common/spsc_pool_queue.hpp"
 #include "ugvwatch/scan.hpp"
 
 namespace ugvwatch::pipeline {
@@ -50,12 +52,12 @@ struct PipelineOptions {
   std::size_t scan_queue = 64;
   std::size_t frame_queue = 8;
   SyncOptions sync;
-  config::ShedPolicy shed_policy = config::ShedPolicy::drop_oldest;
-  config::FusionRule fusion_rule = config::FusionRule::mean;
+  ShedPolicy shed_policy = ShedPolicy::drop_oldest;
+  fusion::FusionRule fusion_rule = fusion::FusionRule::mean;
   double threshold = 0.5;        // fused P at or above: human (a cluster the camera judged)
   double laser_threshold = 0.5;  // P_laser at or above: human (a cluster the camera did not judge)
   HysteresisOptions laser_hysteresis;  // the laser-judged cluster near a recent human: a lower bar
-  config::AlarmZone zone;
+  AlarmZone zone;
   AlarmConfirmationOptions alarm_confirmation;  // default: every human in the zone alarms at once
   int frame_width = 752;   // frames are preallocated at this size
   int frame_height = 480;
@@ -63,11 +65,11 @@ struct PipelineOptions {
 
 // How a cycle's clusters are judged; a reload changes it between two cycles.
 struct DecisionSettings {
-  config::FusionRule fusion_rule = config::FusionRule::mean;
+  fusion::FusionRule fusion_rule = fusion::FusionRule::mean;
   double threshold = 0.5;
   double laser_threshold = 0.5;
   HysteresisOptions laser_hysteresis;
-  config::AlarmZone zone;
+  AlarmZone zone;
   AlarmConfirmationOptions alarm_confirmation;
 };
 
@@ -155,9 +157,9 @@ class Pipeline {
   std::unique_ptr<CameraStage> camera_;
   CycleSink& sink_;
 
-  Wakeup wakeup_;
-  SpscPoolQueue<Scan> scans_;
-  SpscPoolQueue<Frame> frames_;
+  common::Wakeup wakeup_;
+  common::SpscPoolQueue<Scan> scans_;
+  common::SpscPoolQueue<Frame> frames_;
   ScanFrameSynchronizer sync_;
 
   std::thread thread_;

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "ugvwatch/hokuyo/transport_events.hpp"
-#include "ugvwatch/pipeline/spsc_pool_queue.hpp"
+#include "ugvwatch/common/spsc_pool_queue.hpp"
 #include "ugvwatch/replay/format.hpp"
 #include "ugvwatch/replay/recording_writer.hpp"
 
@@ -60,7 +60,7 @@ class LaserRecorder final : public hokuyo::TransportEventSink {
   void write_loop();
 
   RecordingWriter& writer_;
-  pipeline::SpscPoolQueue<Slot> queue_;
+  common::SpscPoolQueue<Slot> queue_;
   std::atomic<bool> stopping_{false};
   std::atomic<std::uint64_t> events_{0};
   std::atomic<std::uint64_t> overflows_{0};

@@ -2,8 +2,6 @@
 // constants of the model that the configuration does not expose (docs/tracking.md).
 #pragma once
 
-#include "ugvwatch/config/config.hpp"
-
 namespace ugvwatch::tracking {
 
 struct TrackerParams {
@@ -17,9 +15,6 @@ struct TrackerParams {
   double initial_speed_sigma_mps = 1.5;  // velocity uncertainty of a new track (walking people)
   friend bool operator==(const TrackerParams&, const TrackerParams&) = default;
 };
-
-// The configuration's [tracking] section (its `enabled` switch is the caller's business).
-[[nodiscard]] TrackerParams tracker_params(const config::TrackingSettings& settings);
 
 // Throws std::invalid_argument naming the first parameter out of range: distances and noises must be
 // finite and > 0, confirm_hits and delete_misses >= 1, gate_probability in (0, 1).

@@ -10,7 +10,7 @@
 #include <optional>
 #include <string>
 
-#include "ugvwatch/config/config.hpp"
+#include "ugvwatch/vision/camera_geometry.hpp"
 
 namespace ugvwatch::vision {
 
@@ -35,7 +35,7 @@ struct FrameSizeVerdict {
 // factor, the principal point moved with the pixel centres (OpenCV puts pixel i's centre at i,
 // so c' = (c + 0.5) * s - 0.5). Distortion and extrinsics are in normalised or metric units and
 // stay.
-[[nodiscard]] config::CalibrationSettings scale_calibration(const config::CalibrationSettings& calibration,
+[[nodiscard]] CameraGeometry scale_calibration(const CameraGeometry& calibration,
                                                             FrameScale scale);
 
 }  // namespace ugvwatch::vision

@@ -8,7 +8,7 @@
 #include <opencv2/core/types.hpp>
 #include <optional>
 
-#include "ugvwatch/config/config.hpp"
+#include "ugvwatch/vision/camera_geometry.hpp"
 #include "ugvwatch/laser/cluster.hpp"
 
 namespace ugvwatch::vision {
@@ -21,7 +21,7 @@ class CameraModel {
 
   // Throws std::invalid_argument naming the calibration field that cannot describe a camera
   // (non-finite value, focal length <= 0, rotation not orthonormal, image size <= 0).
-  CameraModel(const config::CalibrationSettings& calibration, cv::Size image_size);
+  CameraModel(const CameraGeometry& calibration, cv::Size image_size);
 
   [[nodiscard]] Eigen::Vector3d to_camera(const Eigen::Vector3d& laser_point) const;
   // A camera-frame point with distortion applied; nullopt when it is not in front of the camera.

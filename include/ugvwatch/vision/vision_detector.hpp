@@ -8,24 +8,20 @@
 #include <span>
 #include <vector>
 
-#include "ugvwatch/config/config.hpp"
 #include "ugvwatch/laser/cluster.hpp"
 #include "ugvwatch/vision/adaptive_roi.hpp"
 #include "ugvwatch/vision/hog_classifier.hpp"
 #include "ugvwatch/vision/projection.hpp"
 #include "ugvwatch/vision/roi.hpp"
+#include "ugvwatch/vision/roi_method.hpp"
 
 namespace ugvwatch::vision {
 
 struct VisionOptions {
-  config::RoiMethod method = config::RoiMethod::adaptive;
+  RoiMethod method = RoiMethod::adaptive;
   MetricSize fixed_window = fixed_window_size;
   AdaptiveParams adaptive;
   ProjectionLimits limits;
-
-  // The [vision] settings; throws std::invalid_argument naming the key this module cannot honour
-  // (a window other than 128 x 64, a stride not a multiple of 8, ...).
-  [[nodiscard]] static VisionOptions from_settings(const config::VisionSettings& settings);
 };
 
 struct ClusterVision {

@@ -5,7 +5,7 @@
 #include <chrono>
 #include <semaphore>
 
-namespace ugvwatch::pipeline {
+namespace ugvwatch::common {
 
 class Wakeup {
  public:
@@ -17,4 +17,4 @@ class Wakeup {
   std::counting_semaphore<> pending_{0};
 };
 
-}  // namespace ugvwatch::pipeline
+}  // namespace ugvwatch::common

@@ -14,9 +14,9 @@
 #include <semaphore>
 #include <vector>
 
-#include "ugvwatch/pipeline/wakeup.hpp"
+#include "ugvwatch/common/wakeup.hpp"
 
-namespace ugvwatch::pipeline {
+namespace ugvwatch::common {
 
 template <typename T>
 class SpscPoolQueue {
@@ -70,4 +70,4 @@ class SpscPoolQueue {
   Wakeup* shared_wakeup_;
 };
 
-}  // namespace ugvwatch::pipeline
+}  // namespace ugvwatch::common
