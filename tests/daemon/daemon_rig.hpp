@@ -2,11 +2,13 @@
 // both, the way ugvwatchd is wired on a vehicle.
 #pragma once
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <string>
 #include <thread>
+#include <variant>
 #include <vector>
 
 #include "ugvwatch/config/load.hpp"
@@ -46,15 +48,29 @@ class UdpCollector {
 
   // Receives until `duration` passed; every datagram must parse.
   std::vector<output::AlarmMessage> collect(std::chrono::milliseconds duration, std::vector<std::string>* raw = nullptr) {
+    return collect_at_least(0, duration, duration, raw);
+  }
+
+  // Receives for at least `duration` and until `detections` detection datagrams came, but no longer
+  // than `timeout`: a window of so many cycles, however slowly a loaded machine runs them.
+  std::vector<output::AlarmMessage> collect_at_least(std::size_t detections, std::chrono::milliseconds duration,
+                                                     std::chrono::milliseconds timeout,
+                                                     std::vector<std::string>* raw = nullptr) {
     std::vector<output::AlarmMessage> out;
-    const auto until = std::chrono::steady_clock::now() + duration;
-    while (std::chrono::steady_clock::now() < until) {
+    std::size_t detections_seen = 0;
+    const auto start = std::chrono::steady_clock::now();
+    const auto done = [&] {
+      const auto now = std::chrono::steady_clock::now();
+      return now >= start + timeout || (now >= start + duration && detections_seen >= detections);
+    };
+    while (!done()) {
       auto got = receiver_->receive(std::chrono::milliseconds(50));
       if (!got || !got.value()) continue;
       const std::string text(got.value()->bytes);
       auto parsed = output::parse_datagram(text);
       if (!parsed) throw std::runtime_error("invalid datagram: " + parsed.error().to_string() + ": " + text);
       if (raw) raw->push_back(text);
+      if (std::holds_alternative<output::DetectionMessage>(parsed.value())) ++detections_seen;
       out.push_back(std::move(parsed).value());
     }
     return out;

@@ -110,12 +110,12 @@ TEST_CASE("reload: a live setting changes between two cycles, over the same lase
           "[daemon][process][reload]") {
   RunningDaemon d;
   REQUIRE(d.streaming());
-  const auto before = detections(d.rig.alarms.collect(1000ms));
+  const auto before = detections(d.rig.alarms.collect_at_least(21, 1000ms, 10s));
   REQUIRE(before.size() > 20);
 
   // Only fusion.threshold: nothing is rebuilt, nothing reconnects, not a cycle is lost.
   d.reload({{"fusion", {"threshold = 0.7"}}});
-  const auto across = d.rig.alarms.collect(1500ms);
+  const auto across = d.rig.alarms.collect_at_least(41, 1500ms, 10s);
   REQUIRE(d.daemon.wait_for_stderr("setting(s) applied", 5s));
   CHECK(d.daemon.err().find("reload: fusion.threshold 0.5 -> 0.7 (live)") != std::string::npos);
   const auto stream = detections(across);
@@ -135,7 +135,7 @@ TEST_CASE("reload: a live setting changes between two cycles, over the same lase
   d.reload({{"fusion", {"threshold = 0.7"}}, {"laser_model", {"threshold = 0.9", "keep_threshold = 0.9"}}});
   REQUIRE(d.daemon.wait_for_stderr("reload: laser_model.threshold", 5s));
   d.rig.alarms.collect(200ms);
-  const auto after = detections(d.rig.alarms.collect(1000ms));
+  const auto after = detections(d.rig.alarms.collect_at_least(21, 1000ms, 10s));
   REQUIRE(after.size() > 20);
   for (const auto& m : after) {
     for (const auto& h : m.humans) CHECK(h.p >= 0.9);
@@ -153,7 +153,7 @@ TEST_CASE("reload: a new laser address reconnects the laser alone; new destinati
   other.start();
   testing::UdpCollector moved;
   REQUIRE(d.streaming());
-  const auto head = d.rig.alarms.collect(500ms);
+  const auto head = d.rig.alarms.collect_at_least(11, 500ms, 10s);
   REQUIRE(detections(head).size() > 10);
 
   const auto other_address = "127.0.0.1:" + std::to_string(other.port());
@@ -216,7 +216,7 @@ TEST_CASE("reload: node.log_level applies at once; pipeline settings wait for a 
   d.reload({{"node", {"log_level = \"warning\""}}, {"pipeline", {"scan_queue = 32"}}});
   REQUIRE(d.daemon.wait_for_stderr("pipeline.scan_queue cannot change while ugvwatchd runs", 5s));
   CHECK(d.daemon.err().find("reload: pipeline.scan_queue 64 -> 32") == std::string::npos);
-  CHECK(detections(d.rig.alarms.collect(500ms)).size() > 10);
+  CHECK(detections(d.rig.alarms.collect_at_least(11, 500ms, 10s)).size() > 10);
   CHECK(occurrences(d.daemon.err(), "starting handshake") == 1);
   CHECK(d.stop() == 0);
 }
@@ -229,7 +229,7 @@ TEST_CASE("reload: a recording started by SIGHUP holds the laser's conversation 
   REQUIRE(d.streaming());
   d.reload({{"record", {"directory = \"" + dir.string() + "\""}}});
   REQUIRE(d.daemon.wait_for_stderr("setting(s) applied", 5s));
-  CHECK(detections(d.rig.alarms.collect(1500ms)).size() > 20);
+  CHECK(detections(d.rig.alarms.collect_at_least(21, 1500ms, 10s)).size() > 20);
   REQUIRE(d.stop() == 0);
 
   CHECK(d.rig.sensor.counters().connections == 2);
