@@ -44,7 +44,13 @@ void VisionStage::run_share(std::size_t slot) {
         continue;
       }
       active_->classify_region(frame_, result, workspaces_[slot]);
-      job_regions_[i] = {true, result.roi, result.visibility, result.p_camera};
+      job_regions_[i] = {true,
+                         result.roi,
+                         result.visibility,
+                         result.p_camera,
+                         result.positive,
+                         result.decision.windows,
+                         result.decision.positive_windows};
       p_camera_[i] = result.p_camera;
     } catch (...) {
       std::lock_guard lock(mutex_);
@@ -86,6 +92,7 @@ void VisionStage::worker(std::size_t slot) {
 
 void VisionStage::classify(const Frame& frame, std::span<const laser::LaserDetection> detections,
                            std::span<std::optional<double>> p_camera) {
+  regions_.clear();
   active_ = detector_for(cv::Size(frame.width, frame.height));
   if (active_ == nullptr) return;  // a refused size: no P_camera, the cycle is laser-only
   // A view of the frame's pixels: no copy.
@@ -116,6 +123,14 @@ void VisionStage::classify(const Frame& frame, std::span<const laser::LaserDetec
   {
     std::lock_guard lock(mutex_);
     error = std::exchange(error_, nullptr);
+  }
+  if (!error) {
+    regions_.resize(job_regions_.size());
+    for (std::size_t i = 0; i < job_regions_.size(); ++i) {
+      const auto& r = job_regions_[i];
+      regions_[i] = {r.classified, r.roi.x,  r.roi.y, r.roi.width, r.roi.height, r.positive, r.windows,
+                     r.positive_windows};
+    }
   }
   // This scan's regions are what the next scan on the same frame can reuse (a swap: no copy, and
   // both vectors keep their storage).

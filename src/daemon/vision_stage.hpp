@@ -47,6 +47,9 @@ class VisionStage final : public pipeline::CameraStage {
   void classify(const Frame& frame, std::span<const laser::LaserDetection> detections,
                 std::span<std::optional<double>> p_camera) override;
 
+  // The regions of the last classify(), for viewers (pipeline::CycleResult::regions).
+  [[nodiscard]] std::span<const pipeline::CameraRegion> regions() const override { return regions_; }
+
   // Regions whose result was taken from the previous scan on the same frame, since construction.
   [[nodiscard]] std::uint64_t regions_reused() const { return regions_reused_; }
 
@@ -88,11 +91,15 @@ class VisionStage final : public pipeline::CameraStage {
     cv::Rect roi;
     vision::Visibility visibility = vision::Visibility::behind_camera;
     std::optional<double> p_camera;
+    bool positive = false;
+    int windows = 0;
+    int positive_windows = 0;
   };
   std::optional<FrameIdentity> known_frame_;
   std::vector<RegionResult> known_regions_;
   std::vector<RegionResult> job_regions_;  // slot i written by whichever thread takes cluster i
   std::atomic<std::uint64_t> regions_reused_{0};
+  std::vector<pipeline::CameraRegion> regions_;  // of the last job that succeeded
   std::exception_ptr error_;  // the first exception of the current job, guarded by mutex_
 };
 

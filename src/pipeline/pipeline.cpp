@@ -392,7 +392,17 @@ void Pipeline::process(const Scan& scan, const Frame* frame, bool skip_vision) {
   }
   laser_hysteresis_.end_scan(seen_humans_);
   result_.alarm = alarm_confirmation_.update(seen_humans_);
+  result_.scan = &scan;
+  result_.frame = frame;
+  result_.detections = detections_;
+  const bool camera_ran = frame != nullptr && camera_ != nullptr && !skip_vision;
+  result_.regions = camera_ran ? camera_->regions() : std::span<const CameraRegion>{};
+  if (result_.regions.size() != detections_.size()) result_.regions = {};
   sink_.on_cycle(result_);
+  result_.scan = nullptr;
+  result_.frame = nullptr;
+  result_.detections = {};
+  result_.regions = {};
   ++cycles_;
   if (options_.timing == Timing::live) record_latency(realtime_ns() - scan.received_ns);
 }

@@ -8,6 +8,7 @@
 
 #include "ugvwatch/frame.hpp"
 #include "ugvwatch/laser/laser_detector.hpp"
+#include "ugvwatch/scan.hpp"
 
 namespace ugvwatch::pipeline {
 
@@ -24,6 +25,19 @@ struct ClusterResult {
   bool in_zone = false;            // inside the alarm zone
 };
 
+// Where the camera stage looked for one cluster, for a viewer (docs/view.md). Pixels of the
+// frame; the region may extend past the image.
+struct CameraRegion {
+  bool classified = false;  // false: the cluster was not seen, or its region not classified
+  int x = 0;
+  int y = 0;
+  int width = 0;
+  int height = 0;
+  bool positive = false;     // the vision module's class for the region
+  int windows = 0;           // detection windows evaluated in it
+  int positive_windows = 0;  // of which the SVM called positive
+};
+
 struct CycleResult {
   std::uint64_t scan_seq = 0;
   std::int64_t stamp_ns = 0;     // the scan's start (CLOCK_REALTIME, or as recorded on replay)
@@ -32,6 +46,13 @@ struct CycleResult {
   bool vision_skipped = false;   // shed: laser only although a frame was there
   std::vector<ClusterResult> clusters;
   bool alarm = false;            // a human inside the alarm zone (confirmed over scans if so set)
+
+  // The cycle's inputs and intermediate results, for observers that show them (docs/view.md).
+  // They point into the pipeline's own storage: valid only during CycleSink::on_cycle.
+  const Scan* scan = nullptr;
+  const Frame* frame = nullptr;                       // null: the cycle ran without a frame
+  std::span<const laser::LaserDetection> detections;  // clusters[i] is detections[i]
+  std::span<const CameraRegion> regions;              // one per cluster when the camera stage ran, else empty
 };
 
 // The camera half of a cycle: for each laser cluster, whether the camera saw it and P_camera.
@@ -44,6 +65,8 @@ class CameraStage {
   // `p_camera` has one entry per detection, all nullopt on entry.
   virtual void classify(const Frame& frame, std::span<const laser::LaserDetection> detections,
                         std::span<std::optional<double>> p_camera) = 0;
+  // The regions of the last classify(), one per detection; empty if the stage does not tell.
+  [[nodiscard]] virtual std::span<const CameraRegion> regions() const { return {}; }
 };
 
 // Receives every cycle in scan order, on the pipeline thread. Must not block.
