@@ -105,17 +105,22 @@ void AlarmSink::on_cycle(const pipeline::CycleResult& result) {
     message_.humans.push_back(h);
   }
   if (tracker_) track(result.stamp_ns);
-  if (message_.humans.empty() && !send_empty_) return;
   message_.stamp_ns = result.stamp_ns;
   message_.alarm = result.alarm;
-  std::lock_guard lock(publisher_mutex_);
-  const auto sent = publisher_.publish(message_);
-  if (sent.ok()) {
-    ++datagrams_;
-  } else if (not_sent_log_.admit(monotonic_ns())) {
-    // Once per cycle while it lasts: rate-limited (docs/reliability.md, "Logs").
-    spdlog::error("detection datagram not sent: {}{}", sent.error().message, not_sent_log_.note());
+  std::optional<std::uint64_t> datagram_seq;
+  if (!message_.humans.empty() || send_empty_) {
+    std::lock_guard lock(publisher_mutex_);
+    const auto seq_before = publisher_.next_seq();
+    const auto sent = publisher_.publish(message_);
+    if (publisher_.next_seq() != seq_before) datagram_seq = message_.seq;
+    if (sent.ok()) {
+      ++datagrams_;
+    } else if (not_sent_log_.admit(monotonic_ns())) {
+      // Once per cycle while it lasts: rate-limited (docs/reliability.md, "Logs").
+      spdlog::error("detection datagram not sent: {}{}", sent.error().message, not_sent_log_.note());
+    }
   }
+  if (observer_) observer_({result, message_, datagram_seq, tracker_.has_value()});
 }
 
 }  // namespace ugvwatch::daemon

@@ -13,6 +13,7 @@
 #include "odometry_input.hpp"
 #include "ugvwatch/common/repeat_limiter.hpp"
 #include "ugvwatch/config/config.hpp"
+#include "ugvwatch/daemon/cycle_observer.hpp"
 #include "ugvwatch/output/alarm_publisher.hpp"
 #include "ugvwatch/pipeline/cycle.hpp"
 #include "ugvwatch/tracking/tracker.hpp"
@@ -37,6 +38,9 @@ class AlarmSink final : public pipeline::CycleSink {
 
   [[nodiscard]] std::uint64_t datagrams() const { return datagrams_; }
 
+  // Shown every cycle after its datagram; set before the pipeline starts.
+  void set_observer(CycleObserver observer) { observer_ = std::move(observer); }
+
   // Live, with tracking.odometry set: the robot's motion between scans comes from there, so that
   // velocities are over ground. `odometry` must outlive the sink.
   void set_odometry(const OdometryInput* odometry) { odometry_ = odometry; }
@@ -60,6 +64,7 @@ class AlarmSink final : public pipeline::CycleSink {
   std::vector<tracking::Detection> tracked_humans_;
   const OdometryInput* odometry_ = nullptr;
   std::optional<std::int64_t> last_tracked_ns_;
+  CycleObserver observer_;
 };
 
 }  // namespace ugvwatch::daemon

@@ -125,6 +125,7 @@ std::unique_ptr<Components> Daemon::build(const config::Config& config, std::str
   }
   c->publisher = std::make_unique<output::AlarmPublisher>(config.node.name, std::move(sender).value());
   c->sink = std::make_unique<AlarmSink>(config, *c->publisher, c->publisher_mutex);
+  if (options_.cycle_observer) c->sink->set_observer(options_.cycle_observer);
   // Odometry is a live input: a replay has none recorded, and tracks on replay stay robot-relative.
   if (!c->replay && config.tracking.enabled && !config.tracking.odometry.empty()) {
     auto odometry = OdometryInput::open(config.tracking.odometry);

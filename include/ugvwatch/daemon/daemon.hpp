@@ -17,6 +17,7 @@
 
 #include "ugvwatch/camera/camera.hpp"
 #include "ugvwatch/config/config.hpp"
+#include "ugvwatch/daemon/cycle_observer.hpp"
 #include "ugvwatch/pipeline/pipeline.hpp"
 
 namespace ugvwatch::daemon {
@@ -34,6 +35,8 @@ struct DaemonOptions {
   // Makes the camera instead of the configured backend (a simulated camera in tests and tools);
   // used only when camera.backend is not "none".
   std::function<std::unique_ptr<camera::Camera>(camera::CameraCallbacks)> camera_factory;
+  // Sees every cycle after its datagram (`ugvwatch view`, docs/view.md); unset: nothing watches.
+  CycleObserver cycle_observer;
 };
 
 class Daemon {
