@@ -19,12 +19,13 @@ add_executable(ugvwatch
   eval_command.cpp
   calibrate_camera_command.cpp
   calibrate_extrinsic_command.cpp
+  view_command.cpp
   ${bench_objects})
 target_include_directories(ugvwatch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ugvwatch PRIVATE
   ugvwatch_output
   ugvwatch_common ugvwatch_hokuyo ugvwatch_sim_sources ugvwatch_sim_camera ugvwatch_replay_laser ugvwatch_wiring ugvwatch_vision_synthesis ugvwatch_evaluation CLI11::CLI11 benchmark::benchmark ${bench_cases})
-target_link_libraries(ugvwatch PRIVATE ugvwatch_calibration ugvwatch_tracking_evaluation)
+target_link_libraries(ugvwatch PRIVATE ugvwatch_calibration ugvwatch_tracking_evaluation ugvwatch_daemon ugvwatch_view)
 ugvwatch_set_warnings(ugvwatch)
 # CLI11 is header-only and large; every subcommand file includes it.
 target_precompile_headers(ugvwatch PRIVATE <CLI/CLI.hpp> <spdlog/spdlog.h> <fmt/format.h>)

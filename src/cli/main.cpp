@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
     add(ugvwatch::cli::add_eval);
     add(ugvwatch::cli::add_calibrate_camera);
     add(ugvwatch::cli::add_calibrate_extrinsic);
+    add(ugvwatch::cli::add_view);
     return v;
   }();
 

@@ -20,5 +20,6 @@ Runner add_train_laser(CLI::App& app);
 Runner add_eval(CLI::App& app);
 Runner add_calibrate_camera(CLI::App& app);
 Runner add_calibrate_extrinsic(CLI::App& app);
+Runner add_view(CLI::App& app);
 
 }  // namespace ugvwatch::cli

@@ -1,7 +1,7 @@
 # Wiring: configuration in, configured parts out. Shared by ugvwatchd and ugvwatch.
 find_package(ZLIB REQUIRED)
 ugvwatch_add_module(ugvwatch_wiring
-  SOURCES sensor_options.cpp laser_options.cpp model_location.cpp
+  SOURCES sensor_options.cpp laser_options.cpp model_location.cpp view_options.cpp
   PUBLIC_LIBS ugvwatch_config ugvwatch_hokuyo ugvwatch_laser
   PRIVATE_LIBS ZLIB::ZLIB)
 # Where the installed models are when the configuration names none (model_location.hpp).
