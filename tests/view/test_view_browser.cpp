@@ -1,0 +1,154 @@
+// `ugvwatch view --replay` in a real browser: headless Chromium loads the page served for a
+// simulated recording, and the page's own state (data-points, data-humans, data-seq on <body>,
+// docs/view.md) and a screenshot show the scan and a human marker. Skipped, with a message, where
+// Chromium is not installed (tools/install-deps installs it).
+//
+// Cost: two Chromium runs of about 2-4 s each, plus a 20 s recording written in about a second.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <random>
+#include <regex>
+
+#include "support/child_process.hpp"
+#include "web_client.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using ugvwatch::testing::ChildProcess;
+
+class TempDir {
+ public:
+  TempDir() {
+    std::random_device rd;
+    path_ = fs::temp_directory_path() / ("ugvwatch-view-test-" + std::to_string(rd()));
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  [[nodiscard]] const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+std::optional<fs::path> find_chromium() {
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "/usr/bin:/bin";
+  std::size_t start = 0;
+  while (start <= dirs.size()) {
+    const auto end = std::min(dirs.find(':', start), dirs.size());
+    for (const auto* name : {"chromium", "chromium-browser"}) {
+      const auto candidate = fs::path(dirs.substr(start, end - start)) / name;
+      std::error_code ec;
+      if (fs::is_regular_file(candidate, ec) && access(candidate.c_str(), X_OK) == 0) return candidate;
+    }
+    start = end + 1;
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> chromium_args(const fs::path& chromium, const fs::path& profile) {
+  return {chromium.string(), "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
+          "--disable-extensions", "--user-data-dir=" + profile.string(), "--virtual-time-budget=3000"};
+}
+
+std::optional<long> body_attribute(const std::string& dom, const std::string& name) {
+  const std::regex body_tag("<body[^>]*>");
+  std::smatch tag;
+  if (!std::regex_search(dom, tag, body_tag)) return std::nullopt;
+  const std::regex attribute(name + "=\"([0-9]+)\"");
+  std::smatch value;
+  const std::string t = tag.str();
+  if (!std::regex_search(t, value, attribute)) return std::nullopt;
+  return std::stol(value[1].str());
+}
+}  // namespace
+
+TEST_CASE("ugvwatch view --replay: headless Chromium shows the scan and a human marker", "[view][browser]") {
+  const auto chromium = find_chromium();
+  if (!chromium) {
+    WARN("chromium not found on PATH: the browser test is skipped (tools/install-deps installs it)");
+    return;
+  }
+  TempDir dir;
+  const auto recording = dir.path() / "rec";
+  {
+    ChildProcess sim({UGVWATCH_CLI_PATH, "sim", "--write-recording", recording.string(), "--seconds", "20",
+                      "--scene", "outdoor_moving", "--seed", "3"});
+    REQUIRE(sim.finish(60s) == 0);
+  }
+
+  ChildProcess viewer({UGVWATCH_CLI_PATH, "view", "--replay", recording.string(), "--bind", "127.0.0.1:0"});
+  REQUIRE(viewer.wait_for_stdout("/\n", 20s));
+  std::smatch url;
+  const std::regex printed("view: (http://127\\.0\\.0\\.1:([0-9]+)/)\n");
+  const std::string out = viewer.out();
+  REQUIRE(std::regex_search(out, url, printed));
+  const auto port = static_cast<std::uint16_t>(std::stoi(url[2].str()));
+
+  // The stream is under way: the seq of a detection datagram it carries, before the browser looks.
+  std::int64_t seq_before = -1;
+  {
+    ugvwatch::testing::WsClient ws(port);
+    REQUIRE(ws.open());
+    for (int i = 0; i < 400 && seq_before < 0; ++i) {
+      const auto m = ws.read();
+      REQUIRE(m);
+      const auto j = nlohmann::json::parse(*m);
+      if (j["type"] == "cycle" && j["seq"].is_number()) seq_before = j["seq"].get<std::int64_t>();
+    }
+  }
+  REQUIRE(seq_before >= 0);
+
+  // The page's own state.
+  auto dump = chromium_args(*chromium, dir.path() / "profile-dom");
+  dump.push_back("--dump-dom");
+  dump.push_back(url[1].str());
+  ChildProcess dom_run(dump);
+  REQUIRE(dom_run.finish(60s) == 0);
+  const auto& dom = dom_run.out();
+  INFO("DOM: " << dom.substr(0, 600));
+  const auto points = body_attribute(dom, "data-points");
+  const auto humans = body_attribute(dom, "data-humans");
+  const auto seq = body_attribute(dom, "data-seq");
+  REQUIRE(points);
+  REQUIRE(humans);
+  REQUIRE(seq);
+  CHECK(*points > 100);
+  CHECK(*humans >= 1);
+  CHECK(*seq > seq_before);  // the page shows the stream as it advances
+
+  // A screenshot: the scan's points and the ring of a human marker, in pixels.
+  const auto png = dir.path() / "view.png";
+  auto shot = chromium_args(*chromium, dir.path() / "profile-shot");
+  shot.push_back("--window-size=1100,800");
+  shot.push_back("--screenshot=" + png.string());
+  shot.push_back(url[1].str());
+  ChildProcess shot_run(shot);
+  REQUIRE(shot_run.finish(60s) == 0);
+  const cv::Mat image = cv::imread(png.string(), cv::IMREAD_COLOR);
+  REQUIRE_FALSE(image.empty());
+  std::size_t scan_pixels = 0;   // the points' grey (#7d8790) and brighter: not the dark background
+  std::size_t marker_pixels = 0;  // a human's ring: green (#4fd18b) or, in the zone, red (#ff5a4f)
+  for (int y = 0; y < image.rows; ++y) {
+    for (int x = 0; x < std::min(image.cols, 740); ++x) {  // the scan canvas, left of the side panel
+      const auto& p = image.at<cv::Vec3b>(y, x);           // BGR
+      if (std::max({p[0], p[1], p[2]}) > 100) ++scan_pixels;
+      const bool green = p[1] > 170 && p[2] < 120 && p[0] > 100 && p[0] < 180;
+      const bool red = p[2] > 220 && p[1] < 120 && p[0] < 120;
+      if (green || red) ++marker_pixels;
+    }
+  }
+  CHECK(scan_pixels > 400);
+  CHECK(marker_pixels > 20);
+
+  kill(viewer.pid(), SIGTERM);
+  CHECK(viewer.finish(20s) == 0);
+}
