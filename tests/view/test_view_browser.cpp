@@ -1,9 +1,10 @@
 // `ugvwatch view --replay` in a real browser: headless Chromium loads the page served for a
-// simulated recording, and the page's own state (data-points, data-humans, data-seq on <body>,
+// simulated recording, stepped from the page's controls, and the page's own state (data-points, data-humans, data-seq on <body>,
 // docs/view.md) and a screenshot show the scan and a human marker. Skipped, with a message, where
 // Chromium is not installed (tools/install-deps installs it).
 //
-// Cost: two Chromium runs of about 2-4 s each, plus a 20 s recording written in about a second.
+// Cost: one Chromium run (3-6 s on a loaded two-core machine), a 20 s laser recording written in
+// about a second, and the viewer's start and stop (1-2 s): 8-15 s in all.
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -85,7 +86,10 @@ TEST_CASE("ugvwatch view --replay: headless Chromium shows the scan and a human 
     REQUIRE(sim.finish(60s) == 0);
   }
 
-  ChildProcess viewer({UGVWATCH_CLI_PATH, "view", "--replay", recording.string(), "--bind", "127.0.0.1:0"});
+  // Started paused: the test steps it, one scan per step, so that what the page is to show is
+  // known, whatever the speed of the machine.
+  ChildProcess viewer(
+      {UGVWATCH_CLI_PATH, "view", "--replay", recording.string(), "--bind", "127.0.0.1:0", "--paused"});
   REQUIRE(viewer.wait_for_stdout("/\n", 20s));
   std::smatch url;
   const std::regex printed("view: (http://127\\.0\\.0\\.1:([0-9]+)/)\n");
@@ -93,27 +97,44 @@ TEST_CASE("ugvwatch view --replay: headless Chromium shows the scan and a human 
   REQUIRE(std::regex_search(out, url, printed));
   const auto port = static_cast<std::uint16_t>(std::stoi(url[2].str()));
 
-  // The stream is under way: the seq of a detection datagram it carries, before the browser looks.
-  std::int64_t seq_before = -1;
+  // Steps until a cycle with a detection datagram, then on until a later one with a human: the
+  // page, loaded then, must show that last cycle.
+  std::int64_t first_seq = -1;
+  std::int64_t shown_seq = -1;
+  std::size_t shown_humans = 0;
   {
     ugvwatch::testing::WsClient ws(port);
     REQUIRE(ws.open());
-    for (int i = 0; i < 400 && seq_before < 0; ++i) {
-      const auto m = ws.read();
+    for (int step = 0; step < 400 && shown_seq < 0; ++step) {
+      REQUIRE(ws.write("step"));
+      const auto m = ws.read();  // exactly the one cycle the step let through (no camera: no images)
       REQUIRE(m);
       const auto j = nlohmann::json::parse(*m);
-      if (j["type"] == "cycle" && j["seq"].is_number()) seq_before = j["seq"].get<std::int64_t>();
+      REQUIRE(j["type"] == "cycle");
+      CHECK(j["replay"]["paused"] == true);
+      if (!j["seq"].is_number()) continue;
+      const auto seq = j["seq"].get<std::int64_t>();
+      if (first_seq < 0) {
+        first_seq = seq;
+      } else if (!j["humans"].empty()) {
+        CHECK(seq > first_seq);
+        shown_seq = seq;
+        shown_humans = j["humans"].size();
+      }
     }
   }
-  REQUIRE(seq_before >= 0);
+  REQUIRE(shown_seq > first_seq);
 
-  // The page's own state.
-  auto dump = chromium_args(*chromium, dir.path() / "profile-dom");
-  dump.push_back("--dump-dom");
-  dump.push_back(url[1].str());
-  ChildProcess dom_run(dump);
-  REQUIRE(dom_run.finish(60s) == 0);
-  const auto& dom = dom_run.out();
+  // One Chromium run gives both the page's own state and a screenshot of it.
+  const auto png = dir.path() / "view.png";
+  auto browser = chromium_args(*chromium, dir.path() / "profile");
+  browser.push_back("--window-size=1100,800");
+  browser.push_back("--dump-dom");
+  browser.push_back("--screenshot=" + png.string());
+  browser.push_back(url[1].str());
+  ChildProcess browser_run(browser);
+  REQUIRE(browser_run.finish(60s) == 0);
+  const auto& dom = browser_run.out();
   INFO("DOM: " << dom.substr(0, 600));
   const auto points = body_attribute(dom, "data-points");
   const auto humans = body_attribute(dom, "data-humans");
@@ -123,16 +144,10 @@ TEST_CASE("ugvwatch view --replay: headless Chromium shows the scan and a human 
   REQUIRE(seq);
   CHECK(*points > 100);
   CHECK(*humans >= 1);
-  CHECK(*seq > seq_before);  // the page shows the stream as it advances
+  CHECK(static_cast<std::size_t>(*humans) == shown_humans);
+  CHECK(*seq == shown_seq);  // the stream's latest cycle, past the first datagram
 
-  // A screenshot: the scan's points and the ring of a human marker, in pixels.
-  const auto png = dir.path() / "view.png";
-  auto shot = chromium_args(*chromium, dir.path() / "profile-shot");
-  shot.push_back("--window-size=1100,800");
-  shot.push_back("--screenshot=" + png.string());
-  shot.push_back(url[1].str());
-  ChildProcess shot_run(shot);
-  REQUIRE(shot_run.finish(60s) == 0);
+  // The screenshot: the scan's points and the ring of a human marker, in pixels.
   const cv::Mat image = cv::imread(png.string(), cv::IMREAD_COLOR);
   REQUIRE_FALSE(image.empty());
   std::size_t scan_pixels = 0;   // the points' grey (#7d8790) and brighter: not the dark background
