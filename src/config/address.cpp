@@ -171,4 +171,31 @@ Result<UdpDestination> parse_udp_destination(std::string_view text) {
   return destination;
 }
 
+Result<BrokerAddress> parse_broker_url(std::string_view text) {
+  constexpr std::string_view plain = "mqtt://";
+  constexpr std::string_view tls = "mqtts://";
+  constexpr std::string_view expected = "mqtt://HOST:PORT or mqtts://HOST:PORT";
+  BrokerAddress address;
+  std::string_view rest;
+  if (text.starts_with(plain)) {
+    rest = text.substr(plain.size());
+  } else if (text.starts_with(tls)) {
+    rest = text.substr(tls.size());
+    address.tls = true;
+  } else {
+    const auto separator = text.find("://");
+    if (separator != std::string_view::npos)
+      return std::vector{problem(quoted(text) + ": unsupported scheme " + quoted(text.substr(0, separator)) +
+                                 " (expected " + std::string(expected) + ")")};
+    return std::vector{problem(quoted(text) + " does not start with \"mqtt://\" or \"mqtts://\" (expected " +
+                               std::string(expected) + ")")};
+  }
+  if (rest.find('/') != std::string_view::npos)
+    return std::vector{problem(quoted(text) + ": a broker URL has no path (expected " + std::string(expected) + ")")};
+  auto endpoint = parse_host_port(text, rest, expected);
+  if (!endpoint) return endpoint.errors();
+  address.endpoint = std::move(endpoint).value();
+  return address;
+}
+
 }  // namespace ugvwatch::config

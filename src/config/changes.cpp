@@ -20,6 +20,8 @@ std::string_view to_string(ReloadScope scope) {
       return "output";
     case ReloadScope::recorder:
       return "recorder";
+    case ReloadScope::mqtt_client:
+      return "mqtt_client";
     case ReloadScope::process:
       return "process";
   }

@@ -64,6 +64,30 @@ void check_consistency(const Config& c, const KeyLocations& located, ErrorList& 
                 {"alarm.confirm_scans", n(c.alarm.confirm_scans) + " is less than alarm.confirm_hits (" +
                                             n(c.alarm.confirm_hits) + ")"}});
 
+  const auto& m = c.mqtt;
+  if (m.reconnect_backoff_min_ms > m.reconnect_backoff_max_ms)
+    report.add({{"mqtt.reconnect_backoff_min_ms", n(m.reconnect_backoff_min_ms) +
+                                                      " is greater than mqtt.reconnect_backoff_max_ms (" +
+                                                      n(m.reconnect_backoff_max_ms) + ")"},
+                {"mqtt.reconnect_backoff_max_ms", n(m.reconnect_backoff_max_ms) +
+                                                      " is less than mqtt.reconnect_backoff_min_ms (" +
+                                                      n(m.reconnect_backoff_min_ms) + ")"}});
+  if (!m.password_file.empty() && m.username.empty())
+    report.add({{"mqtt.password_file", "is set, but mqtt.username is empty: a password needs a user name"},
+                {"mqtt.username", "is empty, but mqtt.password_file is set: a password needs a user name"}});
+  if (m.cert_file.empty() != m.key_file.empty())
+    report.add({{m.cert_file.empty() ? "mqtt.key_file" : "mqtt.cert_file",
+                 m.cert_file.empty() ? "is set without mqtt.cert_file: a client certificate needs both"
+                                     : "is set without mqtt.key_file: a client certificate needs both"}});
+  const bool tls = m.url.starts_with("mqtts://");
+  for (const auto& [key, value] : {std::pair<std::string_view, const std::string&>{"mqtt.ca_file", m.ca_file},
+                                   {"mqtt.cert_file", m.cert_file},
+                                   {"mqtt.key_file", m.key_file}}) {
+    if (!value.empty() && !tls)
+      report.add({{key, "is only used with TLS: mqtt.url must start with \"mqtts://\""},
+                  {"mqtt.url", "is not mqtts://, but " + std::string(key) + " is set"}});
+  }
+
   if (c.camera.backend == CameraBackend::replay && c.replay.directory.empty())
     report.add({{"camera.backend", "\"replay\" needs replay.directory (the recording to play)"},
                 {"replay.directory", "is empty, but camera.backend = \"replay\" needs it"}});

@@ -687,6 +687,26 @@ std::vector<Setting> build_settings() {
   s.push_back(make("alarm", "confirm_scans", R::live, &Config::alarm, &AlarmSettings::confirm_scans, integer(1, 100)));
   s.push_back(make("alarm", "confirm_radius", R::live, &Config::alarm, &AlarmSettings::confirm_radius,
                    number(above(0.0, 10.0))));
+  // [mqtt]: a change restarts the MQTT client alone (docs/mqtt.md).
+  const auto mqtt = [&s](std::string_view name, auto member, auto codec) {
+    s.push_back(make("mqtt", name, R::mqtt_client, &Config::mqtt, member, std::move(codec)));
+  };
+  mqtt("url", &MqttSettings::url, text([](const std::string& value) -> std::string {
+         if (value.empty()) return "";
+         auto parsed = parse_broker_url(value);
+         return parsed ? "" : parsed.errors().front().message;
+       }));
+  mqtt("qos_detection", &MqttSettings::qos_detection, integer(0, 2));
+  mqtt("qos_heartbeat", &MqttSettings::qos_heartbeat, integer(0, 2));
+  mqtt("username", &MqttSettings::username, text(any_text));
+  mqtt("password_file", &MqttSettings::password_file, text(any_text));
+  mqtt("ca_file", &MqttSettings::ca_file, text(any_text));
+  mqtt("cert_file", &MqttSettings::cert_file, text(any_text));
+  mqtt("key_file", &MqttSettings::key_file, text(any_text));
+  mqtt("keepalive_s", &MqttSettings::keepalive_s, integer(5, 3600));
+  mqtt("queue_messages", &MqttSettings::queue_messages, integer(1, 100000));
+  mqtt("reconnect_backoff_min_ms", &MqttSettings::reconnect_backoff_min_ms, integer(10, 600000));
+  mqtt("reconnect_backoff_max_ms", &MqttSettings::reconnect_backoff_max_ms, integer(10, 600000));
   // [pipeline]: queues and threads are sized once.
   const auto pipeline = [&s](std::string_view name, auto member, auto codec) {
     s.push_back(make("pipeline", name, R::process, &Config::pipeline, member, std::move(codec)));
@@ -733,9 +753,9 @@ std::vector<Setting> settings() {
 }
 
 std::span<const std::string_view> sections() {
-  static constexpr std::array<std::string_view, 13> names{
-      "node",   "laser",    "camera", "calibration", "segmentation", "laser_model", "vision",
-      "fusion", "tracking", "alarm",  "pipeline",    "record",       "replay"};
+  static constexpr std::array<std::string_view, 14> names{
+      "node",     "laser", "camera", "calibration", "segmentation", "laser_model", "vision",
+      "fusion",   "tracking", "alarm", "mqtt",      "pipeline",     "record",      "replay"};
   return names;
 }
 

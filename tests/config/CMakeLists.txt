@@ -4,6 +4,7 @@ ugvwatch_test(config_test
     changes_test.cpp
     defaults_test.cpp
     errors_test.cpp
+    mqtt_settings_test.cpp
     overrides_test.cpp
     to_toml_test.cpp
   LIBS ugvwatch_config)

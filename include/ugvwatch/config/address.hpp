@@ -58,8 +58,19 @@ struct UdpDestination {
   friend bool operator==(const UdpDestination&, const UdpDestination&) = default;
 };
 
+// The MQTT broker of the fleet output: "mqtt://HOST:PORT", or "mqtts://HOST:PORT" for TLS.
+struct BrokerAddress {
+  HostPort endpoint;
+  bool tls = false;
+
+  [[nodiscard]] std::string to_string() const { return (tls ? "mqtts://" : "mqtt://") + endpoint.to_string(); }
+
+  friend bool operator==(const BrokerAddress&, const BrokerAddress&) = default;
+};
+
 // Each returns one error (with empty `where` and `key`) that says what is wrong with the text.
 [[nodiscard]] Result<LaserAddress> parse_laser_address(std::string_view text);
 [[nodiscard]] Result<UdpDestination> parse_udp_destination(std::string_view text);
+[[nodiscard]] Result<BrokerAddress> parse_broker_url(std::string_view text);
 
 }  // namespace ugvwatch::config

@@ -16,6 +16,7 @@ enum class ReloadScope {
   camera_driver,  // the camera is closed and reopened
   output,         // the alarm sockets are reopened
   recorder,       // the recording is closed and a new one started
+  mqtt_client,    // the MQTT client disconnects and connects again with the new settings
   process,        // cannot change while running: ugvwatchd must be restarted
 };
 

@@ -217,6 +217,24 @@ struct ReplaySettings {
   friend bool operator==(const ReplaySettings&, const ReplaySettings&) = default;
 };
 
+// The fleet output over MQTT (docs/mqtt.md): the alarm documents published to a broker.
+struct MqttSettings {
+  std::string url;  // "" = off; "mqtt://HOST:PORT" or "mqtts://HOST:PORT" (TLS)
+  int qos_detection = 1;
+  int qos_heartbeat = 0;
+  std::string username;       // "" = no user name sent
+  std::string password_file;  // a file holding the password; the password itself is never in the config
+  std::string ca_file;        // mqtts://: the CA certificates (PEM) the broker's certificate is checked against
+  std::string cert_file;      // mqtts://: a client certificate (PEM), with key_file
+  std::string key_file;
+  int keepalive_s = 30;
+  // Detections held while the broker is away; past it the oldest are dropped (and counted).
+  int queue_messages = 256;
+  int reconnect_backoff_min_ms = 500;
+  int reconnect_backoff_max_ms = 10000;
+  friend bool operator==(const MqttSettings&, const MqttSettings&) = default;
+};
+
 struct Config {
   NodeSettings node;
   LaserSettings laser;
@@ -228,6 +246,7 @@ struct Config {
   FusionSettings fusion;
   TrackingSettings tracking;
   AlarmSettings alarm;
+  MqttSettings mqtt;
   PipelineSettings pipeline;
   RecordSettings record;
   ReplaySettings replay;
