@@ -206,6 +206,10 @@ Result<std::string_view> DatagramEncoder::encode(const HeartbeatMessage& message
   text_field("laser_reason", message.laser_reason);
   text_field("laser_model", message.laser_model);
   text_field("laser_model_crc32", message.laser_model_crc32);
+  if (message.mqtt) fmt::format_to(std::back_inserter(text_), R"(,"mqtt":"{}")", to_string(*message.mqtt));
+  text_field("mqtt_reason", message.mqtt_reason);
+  if (message.mqtt_dropped)
+    fmt::format_to(std::back_inserter(text_), R"(,"mqtt_dropped":{})", *message.mqtt_dropped);
   text_.push_back('}');
   if (text_.size() > max_datagram_bytes)
     return Error{fmt::format("heartbeat: {} bytes, more than {} (a number is too large to write)",

@@ -201,6 +201,9 @@ HeartbeatMessage parse_heartbeat(const Fields& f) {
   m.laser_reason = f.optional_text("laser_reason");
   m.laser_model = f.optional_text("laser_model");
   m.laser_model_crc32 = f.optional_text("laser_model_crc32");
+  if (f.find("mqtt") != nullptr) m.mqtt = f.sensor_state("mqtt");
+  m.mqtt_reason = f.optional_text("mqtt_reason");
+  m.mqtt_dropped = f.optional_count("mqtt_dropped");
   return m;
 }
 

@@ -43,6 +43,9 @@ std::string heartbeat_line(const HeartbeatMessage& m) {
   if (m.record_errors.value_or(0) > 0)
     fmt::format_to(std::back_inserter(line), " RECORDING LOST {}", *m.record_errors);
   if (m.camera_reason) fmt::format_to(std::back_inserter(line), " (camera: {})", terminal_safe(*m.camera_reason));
+  if (m.mqtt) fmt::format_to(std::back_inserter(line), " mqtt {}", to_string(*m.mqtt));
+  if (m.mqtt_dropped.value_or(0) > 0) fmt::format_to(std::back_inserter(line), " dropped {} on mqtt", *m.mqtt_dropped);
+  if (m.mqtt_reason) fmt::format_to(std::back_inserter(line), " (mqtt: {})", terminal_safe(*m.mqtt_reason));
   return line;
 }
 

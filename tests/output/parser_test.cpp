@@ -104,6 +104,18 @@ TEST_CASE("output: what the encoder writes, the parser reads back", "[output][pa
   CHECK(h.uptime_s == 3600.0);
   CHECK(h.laser == heartbeat.laser);
   CHECK(h.dropped_frames == heartbeat.dropped_frames);
+  CHECK_FALSE(h.mqtt.has_value());  // absent when MQTT is off
+
+  // The fleet output's state (docs/mqtt.md).
+  heartbeat.mqtt = ugvwatch::SensorState::down;
+  heartbeat.mqtt_reason = "cannot connect to mqtt://10.0.0.1:1883: Connection refused";
+  heartbeat.mqtt_dropped = 42;
+  const auto with_mqtt = parse_datagram(*encoder.encode(heartbeat));
+  REQUIRE(with_mqtt.ok());
+  const auto& m = std::get<HeartbeatMessage>(*with_mqtt);
+  CHECK(m.mqtt == ugvwatch::SensorState::down);
+  CHECK(m.mqtt_reason == heartbeat.mqtt_reason);
+  CHECK(m.mqtt_dropped == 42u);
 }
 
 TEST_CASE("output: unknown fields are ignored, as the contract requires", "[output][parser]") {

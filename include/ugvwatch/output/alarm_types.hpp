@@ -78,6 +78,12 @@ struct HeartbeatMessage {
   // that a site-adapted model is visible in the field.
   std::optional<std::string> laser_model;
   std::optional<std::string> laser_model_crc32;
+  // With the fleet output configured (docs/mqtt.md): "ok" while connected to the broker, else
+  // "down" with the reason (unreachable, refused, ...); detections dropped from its queue since
+  // start. All three absent when MQTT is off.
+  std::optional<SensorState> mqtt;
+  std::optional<std::string> mqtt_reason;
+  std::optional<std::uint64_t> mqtt_dropped;
 
   friend bool operator==(const HeartbeatMessage&, const HeartbeatMessage&) = default;
 };
