@@ -45,7 +45,7 @@ endfunction()
 
 # Libraries first, in dependency order; then the benchmark cases; executables (daemon, cli) last.
 foreach(dir src/common src/config drivers/hokuyo drivers/replay drivers/replay/laser drivers/replay/camera drivers/camera src/laser src/sim src/sim/scip src/evaluation
-            src/vision src/calibration src/fusion src/tracking src/pipeline src/output src/wiring src/daemon benchmarks src/cli)
+            src/vision src/calibration src/fusion src/tracking src/pipeline src/output src/mqtt src/wiring src/daemon benchmarks src/cli)
   if(UGVWATCH_MODULES AND NOT dir IN_LIST UGVWATCH_MODULES)
     continue()
   endif()
