@@ -11,6 +11,7 @@
 #include "ugvwatch/vision/svm_model.hpp"
 #include "ugvwatch/wiring/laser_options.hpp"
 #include "ugvwatch/wiring/model_location.hpp"
+#include "ugvwatch/wiring/mqtt_options.hpp"
 #include "ugvwatch/wiring/sensor_options.hpp"
 
 namespace ugvwatch::daemon {
@@ -217,6 +218,16 @@ void Components::fill_heartbeat(output::HeartbeatMessage& hb, std::int64_t now_n
     std::lock_guard lock(publisher_mutex);
     hb.send_errors = publisher->send_errors();
   }
+  // The broker's state is the machine's, not the recording's: not in a replay's heartbeats.
+  hb.mqtt = std::nullopt;
+  hb.mqtt_reason = std::nullopt;
+  hb.mqtt_dropped = std::nullopt;
+  if (mqtt && !replay_time) {
+    const auto status = mqtt->status();
+    hb.mqtt = status.connected ? SensorState::ok : SensorState::down;
+    if (!status.connected) hb.mqtt_reason = heartbeat_reason(status.reason);
+    hb.mqtt_dropped = status.dropped_detections;
+  }
   hb.record_errors = std::nullopt;
   if (recording.writer && !replay_time) {
     std::uint64_t lost =
@@ -273,12 +284,43 @@ void Components::stop_sensors() {
   }
 }
 
+output::Result<std::unique_ptr<mqtt::MqttOutput>> Components::make_mqtt(const config::Config& settings) {
+  if (settings.mqtt.url.empty()) return std::unique_ptr<mqtt::MqttOutput>();
+  auto options = wiring::mqtt_output_options(settings);
+  if (!options) return options.error();
+  auto made = mqtt::MqttOutput::create(std::move(options).value());
+  if (!made) return made.error();
+  return std::move(made).value();
+}
+
+void Components::replace_mqtt(std::unique_ptr<mqtt::MqttOutput> next) {
+  {
+    std::lock_guard lock(publisher_mutex);
+    publisher->set_fleet_output(nullptr);
+  }
+  // The old client goes first: both use the node name as client id, and a broker lets one in.
+  if (mqtt) mqtt->stop();
+  mqtt = std::move(next);
+  if (!mqtt) return;
+  mqtt->start();
+  std::lock_guard lock(publisher_mutex);
+  publisher->set_fleet_output(mqtt.get());
+}
+
 void Components::stop() {
   replay_stop = true;
   if (replay_thread.joinable()) replay_thread.join();
   if (camera_replay_thread.joinable()) camera_replay_thread.join();
   stop_sensors();
   if (pipeline) pipeline->stop();
+  // After the pipeline: its last detections are queued before "offline" is published.
+  if (mqtt) {
+    {
+      std::lock_guard lock(publisher_mutex);
+      publisher->set_fleet_output(nullptr);
+    }
+    mqtt->stop();
+  }
 }
 
 }  // namespace ugvwatch::daemon

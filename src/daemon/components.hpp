@@ -21,6 +21,7 @@
 #include "ugvwatch/config/config.hpp"
 #include "ugvwatch/daemon/daemon.hpp"
 #include "ugvwatch/hokuyo/hokuyo_driver.hpp"
+#include "ugvwatch/mqtt/mqtt_output.hpp"
 #include "ugvwatch/output/alarm_publisher.hpp"
 #include "ugvwatch/output/udp_sender.hpp"
 #include "ugvwatch/pipeline/pipeline.hpp"
@@ -75,6 +76,9 @@ struct Components {
   std::mutex publisher_mutex;
   std::unique_ptr<output::AlarmPublisher> publisher;
   RepeatLimiter heartbeat_not_sent_log;  // docs/reliability.md, "Logs"
+  // The fleet output (null: mqtt.url = ""), fed by the publisher; main thread only, swapped by a
+  // reload under publisher_mutex.
+  std::unique_ptr<mqtt::MqttOutput> mqtt;
   std::unique_ptr<AlarmSink> sink;
   std::unique_ptr<pipeline::Pipeline> pipeline;
 
@@ -135,6 +139,11 @@ struct Components {
   // The live sensors, fed to the pipeline and to the recorders (not started).
   void make_laser_driver(const config::Config& settings);
   [[nodiscard]] camera::CameraOrError make_camera(const config::Config& settings, const DaemonOptions& options);
+
+  // The fleet output a configuration asks for (null when mqtt.url is ""), not started.
+  [[nodiscard]] static output::Result<std::unique_ptr<mqtt::MqttOutput>> make_mqtt(const config::Config& settings);
+  // Stops the running fleet output (its "offline" published) and starts `next` in its place.
+  void replace_mqtt(std::unique_ptr<mqtt::MqttOutput> next);
 
   // Producers first, so that nothing is offered to a stopped pipeline; the output last.
   void stop();

@@ -124,6 +124,13 @@ std::unique_ptr<Components> Daemon::build(const config::Config& config, std::str
     return nullptr;
   }
   c->publisher = std::make_unique<output::AlarmPublisher>(config.node.name, std::move(sender).value());
+  auto fleet = Components::make_mqtt(config);
+  if (!fleet) {
+    error = fleet.error().message;
+    return nullptr;
+  }
+  c->mqtt = std::move(fleet).value();
+  c->publisher->set_fleet_output(c->mqtt.get());
   c->sink = std::make_unique<AlarmSink>(config, *c->publisher, c->publisher_mutex);
   // Odometry is a live input: a replay has none recorded, and tracks on replay stay robot-relative.
   if (!c->replay && config.tracking.enabled && !config.tracking.odometry.empty()) {
@@ -272,6 +279,7 @@ int Daemon::run() {
     return 1;
   }
   components_->pipeline->start();
+  if (components_->mqtt) components_->mqtt->start();
   if (components_->laser) components_->laser->start();
   if (components_->camera) components_->camera->start();
   const auto source = options_.replay_directory.empty() ? "laser " + config_.laser.address.to_string()

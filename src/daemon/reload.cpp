@@ -49,6 +49,7 @@ struct ReloadPlan {
   bool camera = false;
   bool stages = false;
   bool output = false;
+  bool mqtt = false;  // the MQTT client restarts (its settings, or the node name in its topics)
   bool odometry = false;
   bool tracking = false;  // the tracks start afresh
   bool log_level = false;
@@ -65,6 +66,7 @@ ReloadPlan plan_reload(const config::ConfigChanges& changes, bool replay) {
   // A camera of another size or backend needs a vision stage made for it.
   plan.stages = changes.affects(ReloadScope::detectors) || changes.affects(ReloadScope::camera_driver);
   plan.output = changes.affects(ReloadScope::output);
+  plan.mqtt = changes.affects(ReloadScope::mqtt_client) || changed(changes, "node.name");
   plan.odometry = live_sensors && (changed(changes, "tracking.enabled") || changed(changes, "tracking.odometry"));
   plan.tracking = changed_in(changes, "tracking");
   plan.log_level = changed(changes, "node.log_level");
@@ -79,6 +81,7 @@ ReloadPlan plan_reload(const config::ConfigChanges& changes, bool replay) {
 struct NewParts {
   std::optional<DetectionStages> stages;
   std::unique_ptr<output::UdpSender> sender;
+  std::unique_ptr<mqtt::MqttOutput> mqtt;
   std::unique_ptr<OdometryInput> odometry;
   std::optional<RecordingParts> recording;
   std::unique_ptr<camera::Camera> camera;
@@ -97,6 +100,11 @@ std::string build_parts(Components& c, const config::Config& next, const ReloadP
     auto opened = output::UdpSender::open(output::sender_options(next.alarm));
     if (!opened) return "alarm.destinations: " + opened.error().message;
     parts.sender = std::move(opened).value();
+  }
+  if (plan.mqtt) {
+    auto made = Components::make_mqtt(next);
+    if (!made) return made.error().message;
+    parts.mqtt = std::move(made).value();
   }
   if (plan.odometry && next.tracking.enabled && !next.tracking.odometry.empty()) {
     auto opened = OdometryInput::open(next.tracking.odometry);
@@ -220,6 +228,8 @@ std::string Daemon::reload() {
     }
   }
   swap_between_cycles(c, next, plan, parts);
+  // The MQTT client alone: the UDP output and the pipeline go on while it reconnects.
+  if (plan.mqtt) c.replace_mqtt(std::move(parts.mqtt));
   restart_sensors(c, next, plan, parts);
 
   config_ = next;

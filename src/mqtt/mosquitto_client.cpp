@@ -57,12 +57,14 @@ output::Result<MosquittoPtr> make_client(const BrokerOptions& options, const std
 }
 
 std::string describe_failure(int rc, int saved_errno) {
-  if (rc == MOSQ_ERR_ERRNO) return std::strerror(saved_errno);
-  return mosquitto_strerror(rc);
+  std::string text = rc == MOSQ_ERR_ERRNO ? std::strerror(saved_errno) : mosquitto_strerror(rc);
+  if (!text.empty() && text.back() == '.') text.pop_back();  // it goes inside a sentence
+  return text;
 }
 
 std::string describe_refusal(int connack_code) {
-  std::string text = std::string("the broker refused the connection: ") + mosquitto_connack_string(connack_code);
+  std::string text = std::string(refused_prefix) + mosquitto_connack_string(connack_code);
+  if (!text.empty() && text.back() == '.') text.pop_back();
   // MQTT 3.1.1: 4 = bad user name or password, 5 = not authorised.
   if (connack_code == 4 || connack_code == 5) text += " (check mqtt.username and mqtt.password_file)";
   return text;

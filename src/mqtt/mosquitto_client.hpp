@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "ugvwatch/mqtt/broker_options.hpp"
 #include "ugvwatch/output/result.hpp"
@@ -26,6 +27,8 @@ output::Result<MosquittoPtr> make_client(const BrokerOptions& options, const std
 // What a libmosquitto return code means, with the system's reason for MOSQ_ERR_ERRNO (read errno
 // right after the call that failed).
 std::string describe_failure(int rc, int saved_errno);
+// How describe_refusal() begins: a refusal by the broker (credentials, ...), not by the network.
+inline constexpr std::string_view refused_prefix = "the broker refused the connection: ";
 // Why a broker refused a CONNECT (its CONNACK code), with what to check for a credentials refusal.
 std::string describe_refusal(int connack_code);
 

@@ -161,7 +161,7 @@ void MqttOutput::set_state(bool connected, std::string reason) {
   const auto backoff_s = static_cast<double>(options_.backoff_max.count()) / 1000.0;
   if (connected) {
     spdlog::info("mqtt: connected to {} as {}", options_.broker.url(), options_.node);
-  } else if (reason.find("refused") != std::string::npos) {
+  } else if (reason.starts_with(detail::refused_prefix)) {
     spdlog::error("mqtt: {}; retrying, backing off up to {} s", reason, backoff_s);
   } else {
     spdlog::warn("mqtt: {}; retrying, backing off up to {} s", reason, backoff_s);
