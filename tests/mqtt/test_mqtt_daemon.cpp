@@ -175,7 +175,13 @@ TEST_CASE("mqtt: a killed broker leaves detection and UDP alarms going; its rest
   const auto after = testing::seqs_on(after_messages, "/detection");
   // The same process's numbering, on from where it was: no daemon restart.
   CHECK(after.front() > before.back());
-  CHECK(std::is_sorted(after.begin(), after.end()));
+  // In order, but for the detections unacknowledged when the broker died: libmosquitto sends
+  // those again after the reconnect, and they may come after newer ones (at most the 20 that
+  // may be in flight; a subscriber sees them as late, not lost).
+  std::size_t late = 0;
+  for (std::size_t i = 1, highest = after[0]; i < after.size(); highest = std::max<std::size_t>(highest, after[i]), ++i)
+    late += after[i] < highest ? 1 : 0;
+  CHECK(late <= 20);
   // A restarted broker without persistence knows "online" again: it was published on reconnect.
   const auto s = testing::statuses(after_messages);
   REQUIRE(!s.empty());
