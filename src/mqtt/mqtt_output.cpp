@@ -54,7 +54,10 @@ struct MqttOutput::Callbacks {
       mosquitto_publish(client, &mid, o.topics_.status.c_str(), static_cast<int>(online.size()), online.data(), 1,
                         true);
       o.status_mid_ = mid;
-      o.set_state(true, "");
+      // Connected for the sender only once mosquitto_loop() returns: libmosquitto resends what
+      // was unacknowledged on the last connection after this callback, and new documents must
+      // queue behind those, not overtake them.
+      o.connack_received_ = true;
     });
   }
 
@@ -204,9 +207,14 @@ void MqttOutput::network_loop() {
     errno = 0;
     const int rc = mosquitto_loop(client, kLoopTimeoutMs, 1);
     if (rc == MOSQ_ERR_SUCCESS) {
+      if (connack_received_) {
+        connack_received_ = false;
+        set_state(true, "");
+      }
       if (connected) backoff = options_.backoff_min;
       continue;
     }
+    connack_received_ = false;
     const int saved_errno = errno;
     std::string why;
     if (!refusal_.empty()) {

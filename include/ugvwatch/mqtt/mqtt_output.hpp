@@ -93,6 +93,7 @@ class MqttOutput final : public output::FleetOutput {
   std::string reason_;         // guarded by state_mutex_
   bool stopping_ = false;      // guarded by state_mutex_
   std::string refusal_;        // the last CONNACK refusal, network thread only
+  bool connack_received_ = false;  // accepted in this round of the loop; network thread only
   std::atomic<int> in_flight_{0};
   std::atomic<std::uint64_t> published_{0};
   std::atomic<std::uint64_t> failed_detections_{0};
