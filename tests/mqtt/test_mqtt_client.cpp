@@ -43,7 +43,7 @@ bool wait_until(Pred pred, std::chrono::milliseconds timeout) {
 
 }  // namespace
 
-TEST_CASE("mqtt client: documents reach the broker at QoS 1; a dead broker costs offer() nothing",
+TEST_CASE("mqtt client: documents reach the broker at QoS 1, and a dead broker costs offer() nothing",
           "[mqtt][broker][client]") {
   testing::MosquittoBroker broker;
   testing::MqttCollector subscriber(broker.port(), "unit1");

@@ -147,7 +147,7 @@ TEST_CASE("mqtt: every detection seq reaches a QoS 1 subscriber, the same docume
   }
 }
 
-TEST_CASE("mqtt: a killed broker leaves detection and UDP alarms going; its restart brings the stream back",
+TEST_CASE("mqtt: a killed broker leaves detection and UDP alarms going, and its restart brings the stream back",
           "[mqtt][broker][process]") {
   testing::MosquittoBroker broker;
   auto subscriber = std::make_unique<testing::MqttCollector>(broker.port(), "+");

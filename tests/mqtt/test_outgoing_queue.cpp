@@ -19,7 +19,7 @@ std::string numbered(const char* kind, int i) { return std::string(kind) + " " +
 int number_of(const std::string& text) { return std::stoi(text.substr(text.find(' ') + 1)); }
 }  // namespace
 
-TEST_CASE("outgoing queue: full of detections, the oldest go; heartbeats keep their own room", "[mqtt][queue]") {
+TEST_CASE("outgoing queue: full of detections, the oldest go, and heartbeats keep their own room", "[mqtt][queue]") {
   OutgoingQueue queue(8, 2);
   for (int i = 0; i < 20; ++i) queue.push(DocumentKind::detection, numbered("d", i));
   queue.push(DocumentKind::heartbeat, numbered("h", 0));

@@ -21,7 +21,7 @@ std::uint64_t seq_of(const std::string& document) {
 }
 }  // namespace
 
-TEST_CASE("publisher: each topic has its own seq; the datagrams keep one counter", "[mqtt][publisher]") {
+TEST_CASE("publisher: each topic has its own seq, and the datagrams keep one counter", "[mqtt][publisher]") {
   config::AlarmSettings alarm;
   alarm.destinations = {config::parse_udp_destination("127.0.0.1:9").value()};
   output::AlarmPublisher publisher("ugv1", output::UdpSender::open(output::sender_options(alarm)).value(),
