@@ -3,3 +3,5 @@ ugvwatch_test(test_common SOURCES test_escape.cpp test_repeat_limiter.cpp LIBS u
 # The layering of docs/design.md, checked on the sources (tools/check-layering).
 add_test(NAME "structure: drivers and detection modules include no configuration, drivers no detection"
          COMMAND ${PROJECT_SOURCE_DIR}/tools/check-layering)
+add_test(NAME "structure: no test name holds a semicolon, which ctest would cut into a test of nothing"
+         COMMAND ${PROJECT_SOURCE_DIR}/tools/check-test-names)

@@ -217,7 +217,7 @@ TEST_CASE("daemon: with tracking on, a person keeps one id over the scans and ca
   CHECK(speed_checked > 10);
 }
 
-TEST_CASE("daemon: odometry makes track velocities over ground; anything else sent to its port is ignored",
+TEST_CASE("daemon: odometry makes track velocities over ground, anything else sent to its port is ignored",
           "[daemon][e2e][tracking][fault]") {
   testing::UdpCollector alarms;
   std::uint16_t odometry_port = 0;

@@ -146,7 +146,7 @@ TEST_CASE("daemon faults: reboots, dropped connections, garbage and dribbled rep
   CHECK(run.detections.size() >= 150);
 }
 
-TEST_CASE("daemon faults: an alarm destination nobody listens on is counted; the others get everything",
+TEST_CASE("daemon faults: an alarm destination nobody listens on is counted, the others get everything",
           "[daemon][fault]") {
   testing::UdpCollector alarms;
   // A loopback port that is closed: bound, then released, so nobody listens on it.

@@ -60,7 +60,7 @@ TEST_CASE("ugvwatchd: --check-config accepts a valid file and names key and line
   CHECK(std::count(bad_arg.err().begin(), bad_arg.err().end(), '\n') == 1);
 }
 
-TEST_CASE("ugvwatchd: SIGHUP reloads a good config, keeps running on a bad one; SIGTERM stops in 2 s",
+TEST_CASE("ugvwatchd: SIGHUP reloads a good config, keeps running on a bad one, SIGTERM stops in 2 s",
           "[daemon][process]") {
   testing::UdpCollector alarms;
   sim::SimulatedSensor sensor({}, std::make_unique<sim::SceneScanSource>(sim::ScenarioKind::gym_static, 2));

@@ -146,7 +146,7 @@ TEST_CASE("reload: a live setting changes between two cycles, over the same lase
   CHECK(d.stop() == 0);
 }
 
-TEST_CASE("reload: a new laser address reconnects the laser alone; new destinations go on numbering",
+TEST_CASE("reload: a new laser address reconnects the laser alone, new destinations go on numbering",
           "[daemon][process][reload]") {
   RunningDaemon d;
   sim::SimulatedSensor other({}, std::make_unique<sim::SceneScanSource>(sim::ScenarioKind::gym_static, 3));
@@ -206,7 +206,7 @@ TEST_CASE("reload: a change that cannot be built changes nothing, and the daemon
   CHECK(d.stop() == 0);
 }
 
-TEST_CASE("reload: node.log_level applies at once; pipeline settings wait for a restart",
+TEST_CASE("reload: node.log_level applies at once, pipeline settings wait for a restart",
           "[daemon][process][reload]") {
   RunningDaemon d;
   REQUIRE(d.streaming());

@@ -123,7 +123,7 @@ TEST_CASE("ugvwatchd from the build tree with the shipped config finds its model
         std::string::npos);
 }
 
-TEST_CASE("ugvwatchd: a laser_model.path that is set must exist; the error names it", "[daemon][process]") {
+TEST_CASE("ugvwatchd: a laser_model.path that is set must exist, the error names it", "[daemon][process]") {
   auto sensor = start_sensor(sim::utm30lx_ew_parameters());
   testing::UdpCollector alarms;
   const auto missing = (fs::temp_directory_path() / "ugvwatch-no-such-model.txt").string();

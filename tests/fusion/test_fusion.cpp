@@ -21,7 +21,7 @@ TEST_CASE("fusion: a cluster the camera did not see keeps the laser probability"
   }
 }
 
-TEST_CASE("fusion: Bayes with a neutral camera is the laser alone; opposite certainties are neutral", "[fusion]") {
+TEST_CASE("fusion: Bayes with a neutral camera is the laser alone, opposite certainties are neutral", "[fusion]") {
   CHECK(fuse(FusionRule::bayes, 0.3, 0.5) == Approx(0.3));
   CHECK(fuse(FusionRule::bayes, 1.0, 0.0) == Approx(0.5));
   CHECK(fuse(FusionRule::bayes, 1.0, 0.2) == Approx(1.0));

@@ -252,7 +252,7 @@ TEST_CASE("a stalled stream goes stale, then is restarted", "[hokuyo][socket][fa
   CHECK(rig.driver->state() == SensorState::ok);
 }
 
-TEST_CASE("a sensor reboot restarts its clock; device_ms keeps increasing", "[hokuyo][socket][fault]") {
+TEST_CASE("a sensor reboot restarts its clock, device_ms keeps increasing", "[hokuyo][socket][fault]") {
   sim::SimulatedSensorOptions options;
   options.faults.reboot_after = 12;
   options.faults.boot_ms = 300;

@@ -31,7 +31,7 @@ TEST_CASE("sim_scene: scenario names round-trip", "[sim][scenario]") {
   CHECK_FALSE(scenario_from_string(""));
 }
 
-TEST_CASE("sim_scene: same seed, same scans; another seed, other scans", "[sim][scenario][determinism]") {
+TEST_CASE("sim_scene: same seed, same scans, another seed, other scans", "[sim][scenario][determinism]") {
   for (const auto kind : all_kinds) {
     SceneSimulator a(kind, 77);
     SceneSimulator b(kind, 77);

@@ -99,7 +99,7 @@ TEST_CASE("sim_scene: nothing within the maximum range gives SCIP error code 1",
   }
 }
 
-TEST_CASE("sim_scene: a dark surface beyond its reach gives no echo; a bright one at the same range does",
+TEST_CASE("sim_scene: a dark surface beyond its reach gives no echo, a bright one at the same range does",
           "[sim][sensor]") {
   // Reach = 30 m * sqrt(reflectivity / 0.1) head-on: 15 m for reflectivity 0.025, 60 m (DMAX) for 0.4.
   for (const double reflectivity : {0.025, 0.4}) {

@@ -84,7 +84,7 @@ TEST_CASE("tracker: with confirm_hits = 1 a detection is tracked at once", "[tra
   CHECK(out.tracks.size() == 1);
 }
 
-TEST_CASE("tracker: a tentative track missed once is gone; its successor has a new id",
+TEST_CASE("tracker: a tentative track missed once is gone, its successor has a new id",
           "[tracking][tracker]") {
   Tracker tracker(default_params());
   const std::vector<Detection> one{{4.0, 1.0, 0.8}};

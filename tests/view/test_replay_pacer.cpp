@@ -33,7 +33,7 @@ TEST_CASE("replay pacer does not wait out a long gap, and starts afresh on an ea
   CHECK(std::chrono::steady_clock::now() - start < 1s);
 }
 
-TEST_CASE("replay pacer: paused, a cycle waits; step lets exactly one through; resume all", "[view][pacer]") {
+TEST_CASE("replay pacer: paused, a cycle waits, step lets exactly one through, resume all", "[view][pacer]") {
   ReplayPacer pacer(100.0, true);
   CHECK(pacer.state().paused);
   auto first = wait_async(pacer, 0);
