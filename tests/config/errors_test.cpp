@@ -3,18 +3,10 @@
 
 using namespace ugvwatch::config;
 using ugvwatch::config::testing::line_of;
+using ugvwatch::config::testing::only_error;
 using ugvwatch::config::testing::where;
 
 namespace {
-
-// The single error of loading `text` as "ugvwatch.toml".
-ConfigError only_error(const std::string& text) {
-  const auto result = parse_config(text, "ugvwatch.toml");
-  REQUIRE_FALSE(result.ok());
-  INFO(result.error_text());
-  REQUIRE(result.errors().size() == 1);
-  return result.errors()[0];
-}
 
 void check_error(const std::string& text, std::string_view line_marker, std::string_view key,
                  std::string_view message) {

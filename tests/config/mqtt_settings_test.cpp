@@ -7,17 +7,8 @@
 
 using namespace ugvwatch::config;
 using ugvwatch::config::testing::line_of;
+using ugvwatch::config::testing::only_error;
 using ugvwatch::config::testing::where;
-
-namespace {
-ConfigError only_error(const std::string& text) {
-  const auto result = parse_config(text, "ugvwatch.toml");
-  REQUIRE_FALSE(result.ok());
-  INFO(result.error_text());
-  REQUIRE(result.errors().size() == 1);
-  return result.errors()[0];
-}
-}  // namespace
 
 TEST_CASE("config: [mqtt] is off by default, with the contract's QoS", "[config][mqtt]") {
   const Config c;

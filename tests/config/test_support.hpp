@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include "ugvwatch/config/load.hpp"
 #include "ugvwatch/config/result.hpp"
 
 namespace ugvwatch::config::testing {
@@ -23,6 +24,15 @@ inline int line_of(std::string_view text, std::string_view needle) {
 
 inline std::string where(std::string_view file, int line) {
   return std::string(file) + ":" + std::to_string(line);
+}
+
+// The single error of loading `text` as "ugvwatch.toml" (the test fails if there is not exactly one).
+inline ConfigError only_error(const std::string& text) {
+  const auto result = parse_config(text, "ugvwatch.toml");
+  REQUIRE_FALSE(result.ok());
+  INFO(result.error_text());
+  REQUIRE(result.errors().size() == 1);
+  return result.errors()[0];
 }
 
 }  // namespace ugvwatch::config::testing
