@@ -44,34 +44,25 @@ void check_consistency(const Config& c, const KeyLocations& located, ErrorList& 
   ConsistencyReport report(located, errors);
   const auto n = [](auto value) { return std::to_string(value); };
 
-  const auto& laser = c.laser;
-  if (laser.reconnect_backoff_min_ms > laser.reconnect_backoff_max_ms)
-    report.add({{"laser.reconnect_backoff_min_ms", n(laser.reconnect_backoff_min_ms) +
-                                                       " is greater than laser.reconnect_backoff_max_ms (" +
-                                                       n(laser.reconnect_backoff_max_ms) + ")"},
-                {"laser.reconnect_backoff_max_ms", n(laser.reconnect_backoff_max_ms) +
-                                                       " is less than laser.reconnect_backoff_min_ms (" +
-                                                       n(laser.reconnect_backoff_min_ms) + ")"}});
-  if (laser.first_step && laser.last_step && *laser.first_step > *laser.last_step)
-    report.add({{"laser.first_step",
-                 n(*laser.first_step) + " is greater than laser.last_step (" + n(*laser.last_step) + ")"},
-                {"laser.last_step",
-                 n(*laser.last_step) + " is less than laser.first_step (" + n(*laser.first_step) + ")"}});
+  // `low_key` must not exceed `high_key`; both keys are named, each from its own side.
+  const auto ordered = [&](const std::string& low_key, auto low, const std::string& high_key, auto high,
+                           const std::string& why = "") {
+    if (low <= high) return;
+    report.add({{low_key, n(low) + " is greater than " + high_key + " (" + n(high) + ")" + why},
+                {high_key, n(high) + " is less than " + low_key + " (" + n(low) + ")"}});
+  };
 
-  if (c.alarm.confirm_hits > c.alarm.confirm_scans)
-    report.add({{"alarm.confirm_hits", n(c.alarm.confirm_hits) + " is greater than alarm.confirm_scans (" +
-                                           n(c.alarm.confirm_scans) + "): hits are counted among those scans"},
-                {"alarm.confirm_scans", n(c.alarm.confirm_scans) + " is less than alarm.confirm_hits (" +
-                                            n(c.alarm.confirm_hits) + ")"}});
+  const auto& laser = c.laser;
+  ordered("laser.reconnect_backoff_min_ms", laser.reconnect_backoff_min_ms, "laser.reconnect_backoff_max_ms",
+          laser.reconnect_backoff_max_ms);
+  if (laser.first_step && laser.last_step)
+    ordered("laser.first_step", *laser.first_step, "laser.last_step", *laser.last_step);
+  ordered("alarm.confirm_hits", c.alarm.confirm_hits, "alarm.confirm_scans", c.alarm.confirm_scans,
+          ": hits are counted among those scans");
 
   const auto& m = c.mqtt;
-  if (m.reconnect_backoff_min_ms > m.reconnect_backoff_max_ms)
-    report.add({{"mqtt.reconnect_backoff_min_ms", n(m.reconnect_backoff_min_ms) +
-                                                      " is greater than mqtt.reconnect_backoff_max_ms (" +
-                                                      n(m.reconnect_backoff_max_ms) + ")"},
-                {"mqtt.reconnect_backoff_max_ms", n(m.reconnect_backoff_max_ms) +
-                                                      " is less than mqtt.reconnect_backoff_min_ms (" +
-                                                      n(m.reconnect_backoff_min_ms) + ")"}});
+  ordered("mqtt.reconnect_backoff_min_ms", m.reconnect_backoff_min_ms, "mqtt.reconnect_backoff_max_ms",
+          m.reconnect_backoff_max_ms);
   if (!m.password_file.empty() && m.username.empty())
     report.add({{"mqtt.password_file", "is set, but mqtt.username is empty: a password needs a user name"},
                 {"mqtt.username", "is empty, but mqtt.password_file is set: a password needs a user name"}});
