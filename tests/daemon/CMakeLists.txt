@@ -38,7 +38,7 @@ target_include_directories(test_vision_stage PRIVATE ${PROJECT_SOURCE_DIR}/src/d
 # The serial transport as processes: `ugvwatch sim --pty`, `ugvwatch scip-dump --laser serial://`
 # and ugvwatchd on the pty.
 ugvwatch_test(test_daemon_serial SOURCES test_serial_processes.cpp
-  LIBS ugvwatch_daemon ugvwatch_sim_sources ugvwatch_output TIMEOUT 120)
+  LIBS ugvwatch_daemon ugvwatch_sim_sources ugvwatch_output TIMEOUT 120 RUN_SERIAL)
 target_compile_definitions(test_daemon_serial PRIVATE UGVWATCH_DAEMON_PATH="$<TARGET_FILE:ugvwatchd>"
   UGVWATCH_CLI_PATH="$<TARGET_FILE:ugvwatch>")
 add_dependencies(test_daemon_serial ugvwatchd ugvwatch)
