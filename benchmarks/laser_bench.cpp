@@ -11,6 +11,7 @@
 #include <numbers>
 #include <random>
 #include <vector>
+#include <opencv2/core/utility.hpp>
 
 #include <filesystem>
 #include <optional>
@@ -182,7 +183,7 @@ void BM_DetectScan(benchmark::State& state) {
     benchmark::DoNotOptimize(detections.data());
   }
   state.counters["clusters"] = static_cast<double>(detections.size());
-  state.counters["used_features"] = static_cast<double>(detector.model().used_features().count());
+  state.counters["used_features"] = static_cast<double>(std::get<laser::Model>(detector.classifier()).used_features().count());
 }
 BENCHMARK(BM_DetectScan)->Unit(benchmark::kMicrosecond);
 
@@ -257,8 +258,38 @@ void BM_DetectDensestRealScan(benchmark::State& state) {
     benchmark::DoNotOptimize(detections.data());
   }
   state.counters["clusters"] = static_cast<double>(detections.size());
-  state.counters["rounds"] = static_cast<double>(detector.model().classifier().learners().size());
+  state.counters["rounds"] = static_cast<double>(std::get<laser::Model>(detector.classifier()).classifier().learners().size());
 }
 BENCHMARK(BM_DetectDensestRealScan)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+namespace {
+
+// The same scan through the shipped cutout networks (docs/laser.md, "The cutout network"), on the
+// calling thread alone: OpenCV's pool off, as ugvwatchd runs it.
+void BM_DetectDensestRealScanCnn(benchmark::State& state) {
+  static const DensestRealScan real = densest_real_scan();
+  if (!real.scan) {
+    state.SkipWithError(real.error.c_str());
+    return;
+  }
+  const char* file = state.range(0) == 0 ? "laser-cnn-cluster.cnn" : "laser-cnn-point.cnn";
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(0);
+  LaserDetector detector(load_classifier(std::filesystem::path(UGVWATCH_SOURCE_DIR) / "models" / file));
+  std::vector<LaserDetection> detections;
+  for (auto _ : state) {
+    detector.detect(*real.scan, detections);
+    benchmark::DoNotOptimize(detections.data());
+  }
+  cv::setNumThreads(threads);
+  std::size_t readings = 0;
+  for (const auto& d : detections) readings += d.cluster.indices.size();
+  state.counters["clusters"] = static_cast<double>(detections.size());
+  state.counters["windows"] = static_cast<double>(state.range(0) == 0 ? detections.size() : readings);
+  state.SetLabel(file);
+}
+BENCHMARK(BM_DetectDensestRealScanCnn)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -8,4 +8,6 @@ ugvwatch_test(test_laser
     test_training.cpp
     test_model_io.cpp
     test_laser_detector.cpp
+    test_cutout.cpp
+    test_ensemble.cpp
   LIBS ugvwatch_laser)

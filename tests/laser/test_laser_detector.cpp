@@ -79,8 +79,8 @@ TEST_CASE("laser: the detector scores a person above a wall and a pole in one sc
   CHECK(find(wall)->probability < 0.5);
   CHECK(find(pole)->probability < 0.5);
   for (const auto& d : detections) {
-    CHECK(d.probability == Approx(detector.model().platt().probability(d.score)));
-    CHECK(d.score == Approx(detector.model().score(compute_features(d.cluster, FeatureSet::proposed))));
+    CHECK(d.probability == Approx(std::get<Model>(detector.classifier()).platt().probability(d.score)));
+    CHECK(d.score == Approx(std::get<Model>(detector.classifier()).score(compute_features(d.cluster, FeatureSet::proposed))));
   }
 
   // A second scan into the same output gives the same answer.

@@ -1,11 +1,14 @@
-// The laser detection module: scan -> clusters -> features -> score -> calibrated probability.
+// The laser detection module: scan -> clusters -> score -> calibrated probability. The score is the
+// boosted sum of the cluster's features (the paper), the logit of the cutout network (docs/laser.md,
+// "The cutout network"), or for an ensemble the logit of its members' weighted mean probability.
 #pragma once
 
+#include <optional>
 #include <vector>
 
+#include "ugvwatch/laser/classifier.hpp"
 #include "ugvwatch/laser/cluster.hpp"
 #include "ugvwatch/laser/features.hpp"
-#include "ugvwatch/laser/model.hpp"
 #include "ugvwatch/laser/segmentation.hpp"
 #include "ugvwatch/scan.hpp"
 
@@ -13,30 +16,40 @@ namespace ugvwatch::laser {
 
 struct LaserDetection {
   Cluster cluster;
-  double score = 0.0;        // boosted sum, positive = human
+  double score = 0.0;        // boosted sum, network logit or ensemble logit; positive = human
   double probability = 0.0;  // Platt-calibrated P_laser
 };
 
 class LaserDetector {
  public:
-  LaserDetector(Model model, SegmentationParams segmentation = {});
+  LaserDetector(LaserClassifier classifier, SegmentationParams segmentation = {});
 
   // One detection per cluster, in the order of the clusters (by bearing).
   [[nodiscard]] std::vector<LaserDetection> detect(const Scan& scan);
   // Same, reusing the storage of `out` (no allocation per scan after warm-up).
   void detect(const Scan& scan, std::vector<LaserDetection>& out);
 
-  [[nodiscard]] const Model& model() const { return model_; }
+  [[nodiscard]] const LaserClassifier& classifier() const { return classifier_; }
   [[nodiscard]] const SegmentationParams& segmentation_params() const { return segmenter_.params(); }
 
  private:
-  Model model_;
+  // Sets score and probability of every detection by one model; `member` picks its extractor.
+  void score(const Scan& scan, MemberClassifier& model, std::size_t member, std::vector<LaserDetection>& out);
+  void score_boosted(const Model& model, FeatureExtractor& extractor, std::vector<LaserDetection>& out);
+  void score_cluster_windows(const Scan& scan, CnnModel& model, std::vector<LaserDetection>& out);
+  void score_point_windows(const Scan& scan, CnnModel& model, std::vector<LaserDetection>& out);
+
+  LaserClassifier classifier_;
   Segmenter segmenter_;
-  FeatureExtractor extractor_;
+  std::vector<std::optional<FeatureExtractor>> extractors_;  // per member; set for boosted ones
+  std::vector<double> mixed_;                                // ensemble: the weighted sum so far
   std::vector<Cluster> clusters_;
   std::vector<LaserDetection> spare_detections_;  // storage of detections a scan had fewer of
   std::size_t prepared_beams_ = 0;                // the scan size the storage was made for
   std::vector<double> features_;
+  std::vector<float> windows_;      // cutouts of one scan, one after the other
+  std::vector<float> outputs_;      // the network's outputs for them
+  std::vector<std::size_t> owner_;  // point form: the cluster of each window
 };
 
 }  // namespace ugvwatch::laser
