@@ -17,6 +17,7 @@
 #include "ugvwatch/evaluation/real_corpus.hpp"
 #include "ugvwatch/evaluation/real_folds.hpp"
 #include "ugvwatch/evaluation/real_folds_report.hpp"
+#include "ugvwatch/evaluation/cutout_dataset.hpp"
 #include "ugvwatch/evaluation/real_scans.hpp"
 #include "ugvwatch/evaluation/site_negatives.hpp"
 #include "ugvwatch/wiring/laser_options.hpp"
@@ -57,6 +58,9 @@ struct Options {
   double target_false_per_scan = 0.05;
   std::string report;                    // with --real-folds: where the tables go (Markdown, CSV)
   std::vector<std::string> site_negatives;  // recordings of a site with nobody in view
+  bool export_cutouts = false;           // write the cutout network's training set to --out instead
+  laser::CutoutParams cutout;
+  std::size_t point_windows = 4;
   std::string out;
 };
 
@@ -90,6 +94,10 @@ std::string command_line(const Options& o) {
   if (!o.labels.empty()) out << " --labels " << o.labels;
   if (!o.recording.empty()) out << " --recording " << o.recording;
   for (const auto& r : o.real_scans) out << " --real-scans " << r;
+  if (o.export_cutouts) {
+    out << " --export-cutouts --cutout-width-m " << o.cutout.width_m << " --cutout-depth-m " << o.cutout.depth_m
+        << " --cutout-points " << o.cutout.points << " --point-windows " << o.point_windows;
+  }
   out << " --out " << std::filesystem::path(o.out).filename().string();
   return out.str();
 }
@@ -310,6 +318,51 @@ int run_with_real(const Options& o, const ev::LaserTrainingPlan& plan) {
   return 0;
 }
 
+// --export-cutouts: the clusters training would see, as range-profile windows for the cutout
+// network's trainer (tools/train-laser-cnn); real clusters carry their time block, so that the
+// trainer and tools/daemon-folds can hold blocks out.
+int run_export(const Options& o, const ev::LaserTrainingPlan& plan) {
+  if (!o.recording.empty() || !o.real_scans.empty() || !o.site_negatives.empty()) {
+    std::cerr << "ugvwatch train-laser: --export-cutouts takes the simulated runs and --real-dir only\n";
+    return 2;
+  }
+  ev::CutoutWriter writer(o.out, o.cutout, o.point_windows, command_line(o));
+  (void)ev::build_simulated_dataset(
+      plan.runs, plan.segmentation, progress,
+      [&](const Scan& scan, const laser::Cluster& c, int label, ev::SampleOrigin origin) {
+        writer.add(scan, c, label, {ev::CutoutSource::simulated, 255, false, origin.run, origin.scan});
+      });
+  const std::size_t simulated = writer.records();
+  const std::size_t simulated_humans = writer.positives();
+  if (!o.real_dir.empty()) {
+    ev::RealCorpusOptions corpus_options;
+    if (o.real_folds > 0) corpus_options.blocks = o.real_folds;
+    std::vector<std::string> names;
+    std::uint32_t scan_of_recording = 0;
+    const Scan* last_scan = nullptr;
+    corpus_options.observe = [&](const std::string& recording, std::size_t block, const Scan& scan,
+                                 const laser::Cluster& c, const ev::RealClusterSample& sample) {
+      if (sample.label == 0) return;  // unknown: never trained on
+      auto it = std::find(names.begin(), names.end(), recording);
+      if (it == names.end()) it = names.insert(names.end(), recording);
+      if (&scan != last_scan) {  // the corpus calls once per cluster, scan after scan
+        ++scan_of_recording;
+        last_scan = &scan;
+      }
+      writer.add(scan, c, sample.label,
+                 {ev::CutoutSource::real, static_cast<std::uint8_t>(block), sample.in_arc,
+                  static_cast<std::uint32_t>(it - names.begin()), scan_of_recording});
+    };
+    const ev::RealCorpus corpus = ev::load_real_corpus(o.real_dir, plan.segmentation, corpus_options, progress);
+    for (const auto& e : corpus.errors) std::cerr << "ugvwatch train-laser: skipped: " << e << "\n";
+  }
+  writer.close();
+  std::cout << "cutouts: " << o.out << ": " << simulated << " simulated clusters (" << simulated_humans
+            << " human), " << writer.records() - simulated << " real (" << writer.positives() - simulated_humans
+            << " person), " << writer.record_bytes() << " bytes each\n";
+  return 0;
+}
+
 int run(const Options& o) {
   const auto feature_set = laser::parse_feature_set(o.feature_set);
   if (!feature_set) {
@@ -335,6 +388,18 @@ int run(const Options& o) {
   plan.seed = o.seed;
   plan.compare_feature_sets = !o.no_compare;
   plan.boosting.splits_per_learner = o.splits;
+  if (o.export_cutouts) {
+    if (const auto problem = o.cutout.problem(); !problem.empty()) {
+      std::cerr << "ugvwatch train-laser: " << problem << "\n";
+      return 2;
+    }
+    try {
+      return run_export(o, plan);
+    } catch (const std::exception& e) {
+      std::cerr << "ugvwatch train-laser: " << e.what() << "\n";
+      return 1;
+    }
+  }
   if (!o.real_dir.empty()) {
     if (!o.recording.empty() || !o.real_scans.empty()) {
       std::cerr << "ugvwatch train-laser: --real-dir takes the whole development set: it does not go with "
@@ -465,6 +530,19 @@ Runner add_train_laser(CLI::App& app) {
                   "becomes negatives, what moves is left out (README, Deploying at a new site)")
       ->check(CLI::ExistingDirectory);
   sub->add_option("--report", o->report, "with --real-folds: directory for the tables (Markdown, CSV) and DET plot");
+  sub->add_flag("--export-cutouts", o->export_cutouts,
+                "write the cutout network's training set (the simulated runs and --real-dir) to --out instead of "
+                "training; tools/train-laser-cnn trains on it (docs/laser.md)");
+  sub->add_option("--cutout-width-m", o->cutout.width_m, "with --export-cutouts: window width at the cluster's range")
+      ->capture_default_str();
+  sub->add_option("--cutout-depth-m", o->cutout.depth_m, "with --export-cutouts: ranges clipped to centre +- this")
+      ->capture_default_str();
+  sub->add_option("--cutout-points", o->cutout.points, "with --export-cutouts: samples across the window")
+      ->capture_default_str();
+  sub->add_option("--point-windows", o->point_windows,
+                  "with --export-cutouts: windows centred on readings of each cluster (per-point form)")
+      ->check(CLI::Range(0, 255))
+      ->capture_default_str();
   sub->add_option("--out", o->out, "model file to write")->required();
   return [o] { return run(*o); };
 }

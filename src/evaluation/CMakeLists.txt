@@ -6,6 +6,7 @@ find_package(ZLIB REQUIRED)
 ugvwatch_add_module(ugvwatch_evaluation
   SOURCES
     laser_dataset.cpp
+    cutout_dataset.cpp
     json_lines.cpp
     real_scans.cpp
     static_clutter.cpp

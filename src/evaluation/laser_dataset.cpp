@@ -133,7 +133,7 @@ laser::FeatureMatrix LaserDataset::features(laser::FeatureSet set) const {
 
 LaserDataset build_simulated_dataset(std::span<const ScenarioRun> runs,
                                      const laser::SegmentationParams& segmentation,
-                                     const ProgressFn& progress) {
+                                     const ProgressFn& progress, const ClusterObserver& observe) {
   laser::Segmenter segmenter(segmentation);
   std::vector<laser::Cluster> clusters;
   std::vector<double> scratch;
@@ -157,8 +157,10 @@ LaserDataset build_simulated_dataset(std::span<const ScenarioRun> runs,
       for (const laser::Cluster& c : clusters) {
         const bool human = sim::label_cluster(scan, c.indices).is_human;
         humans += human ? 1 : 0;
+        const SampleOrigin origin{static_cast<std::uint32_t>(r), static_cast<std::uint32_t>(s)};
         out.add(laser::detail::compute_basis_features(c.points, laser::BasisMask{}.set(), scratch), c.range_m,
-                human ? 1 : -1, {static_cast<std::uint32_t>(r), static_cast<std::uint32_t>(s)});
+                human ? 1 : -1, origin);
+        if (observe) observe(scan.scan, c, human ? 1 : -1, origin);
       }
     }
     out.add_scans(run.scans);

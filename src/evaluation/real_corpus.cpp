@@ -86,6 +86,7 @@ RealCorpusRecording segment_recording(const RealScanFile& file, bool people, con
             break;
         }
       }
+      if (o.observe) o.observe(out.name, scan.block, real.scan, c, sample);
       scan.clusters.push_back(sample);
     }
     out.scans.push_back(std::move(scan));

@@ -10,6 +10,12 @@ ugvwatch_test(test_evaluation
     test_train_laser.cpp
   LIBS ugvwatch_evaluation ZLIB::ZLIB ${OpenCV_LIBS})
 
+# Trains tiny networks with tools/train-laser-cnn (PyTorch) on both cores' worth of threads.
+ugvwatch_test(test_cutout_network
+  SOURCES test_cutout_network.cpp
+  LIBS ugvwatch_evaluation ugvwatch_sim_scene nlohmann_json::nlohmann_json
+  TIMEOUT 600)
+
 # The fusion evaluation renders camera frames: the pedestrian sprites are built once into the build tree.
 ugvwatch_test(test_fusion_evaluation
   SOURCES

@@ -2,6 +2,8 @@
 // rendered, segmented and labelled with the simulator's ground truth.
 #pragma once
 
+#include <functional>
+
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -91,8 +93,13 @@ class LaserDataset {
 // Renders each run (seeded, so the same runs give the same data set), segments every scan with
 // `segmentation`, labels each cluster with sim::label_cluster and records its features. Throws
 // std::invalid_argument for a run with zero scans or stride, an unknown scene or an invalid variation.
+// `observe`, when set, also sees every labelled cluster with the scan it came from (for the
+// cutout network's training set, which needs the range profile around the cluster).
+using ClusterObserver =
+    std::function<void(const Scan& scan, const laser::Cluster& cluster, int label, SampleOrigin origin)>;
 [[nodiscard]] LaserDataset build_simulated_dataset(std::span<const ScenarioRun> runs,
                                                    const laser::SegmentationParams& segmentation,
-                                                   const ProgressFn& progress = {});
+                                                   const ProgressFn& progress = {},
+                                                   const ClusterObserver& observe = {});
 
 }  // namespace ugvwatch::evaluation

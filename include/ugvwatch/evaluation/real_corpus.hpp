@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -55,8 +56,13 @@ struct RealCorpusRecording {
   std::size_t left_out = 0;      // clusters outside the arc left out (they move or are rare)
 };
 
+// Sees every cluster as it is labelled, with the scan it came from and its recording's name.
+using RealClusterObserver = std::function<void(const std::string& recording, std::size_t block, const Scan& scan,
+                                               const laser::Cluster& cluster, const RealClusterSample& sample)>;
+
 struct RealCorpusOptions {
   std::size_t blocks = 4;
+  RealClusterObserver observe;  // optional
   LabelRegion arc = people_only_arc();
   double match_radius_m = kDefaultMatchRadiusM;
   StaticClutterParams statics;
