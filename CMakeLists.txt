@@ -75,7 +75,10 @@ string(REPLACE "/usr/bin/ugvwatchd" "${CMAKE_INSTALL_FULL_BINDIR}/ugvwatchd" uni
 file(WRITE ${CMAKE_BINARY_DIR}/ugvwatchd.service "${unit_text}")
 install(FILES ${CMAKE_BINARY_DIR}/ugvwatchd.service DESTINATION ${CMAKE_INSTALL_PREFIX}/lib/systemd/system)
 install(FILES config/ugvwatch.toml DESTINATION /etc/ugvwatch)
-install(FILES models/laser-model.txt DESTINATION ${CMAKE_INSTALL_DATADIR}/ugvwatch)
+install(FILES models/laser-model.txt models/laser-cnn-cluster.cnn models/laser-cnn-point.cnn models/laser-ensemble.txt
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/ugvwatch)
 # The build tree has the installed layout too (bin/, share/ugvwatch/), so that build/bin/ugvwatchd
 # finds its model where an installed one would (src/wiring/model_location.cpp).
-configure_file(models/laser-model.txt ${CMAKE_BINARY_DIR}/share/ugvwatch/laser-model.txt COPYONLY)
+foreach(model laser-model.txt laser-cnn-cluster.cnn laser-cnn-point.cnn laser-ensemble.txt)
+  configure_file(models/${model} ${CMAKE_BINARY_DIR}/share/ugvwatch/${model} COPYONLY)
+endforeach()

@@ -615,7 +615,7 @@ std::vector<Setting> build_settings() {
   // [laser_model]
   s.push_back(make("laser_model", "path", R::detectors, &Config::laser_model, &LaserModelSettings::path,
                    optional_text(non_empty_text)));
-  unset_means(s.back(), "the installed model: share/ugvwatch/laser-model.txt beside the executable's bin/, "
+  unset_means(s.back(), "the installed model: share/ugvwatch/laser-ensemble.txt beside the executable's bin/, "
                          "then the install prefix (docs/configuration.md)");
   s.push_back(make("laser_model", "threshold", R::live, &Config::laser_model, &LaserModelSettings::threshold,
                    number(closed(0.0, 1.0))));

@@ -49,14 +49,18 @@ std::optional<DetectionStages> make_detection_stages(const config::Config& confi
     return std::nullopt;
   }
   try {
-    stages.laser = std::make_unique<laser::LaserDetector>(laser::load_model(*model_search.found),
+    stages.laser = std::make_unique<laser::LaserDetector>(laser::load_classifier(*model_search.found),
                                                           wiring::segmentation_params(config.segmentation));
   } catch (const std::exception& e) {
     error = std::string("laser_model.path: ") + e.what();
     return std::nullopt;
   }
   stages.model_path = model_search.found->string();
-  stages.model_crc32 = wiring::file_digest(*model_search.found);
+  stages.model_kind = laser::classifier_kind(stages.laser->classifier());
+  std::vector<std::filesystem::path> model_files{*model_search.found};
+  if (const auto* ensemble = std::get_if<laser::Ensemble>(&stages.laser->classifier()))
+    for (const auto& m : ensemble->members) model_files.emplace_back(m.file);
+  stages.model_crc32 = wiring::files_digest(model_files);
 
   if (config.vision.enabled && camera_frames) {
     try {

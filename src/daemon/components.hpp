@@ -44,6 +44,7 @@ struct DetectionStages {
   std::unique_ptr<pipeline::CameraStage> camera;  // null: no vision stage
   std::optional<FrameSizeGate> frame_gate;        // set with a vision stage
   std::string model_path;
+  std::string model_kind;  // laser::classifier_kind: boosted, cnn-cluster, cnn-point
   std::string model_crc32;
 };
 

@@ -117,7 +117,7 @@ std::unique_ptr<Components> Daemon::build(const config::Config& config, std::str
   auto stages = make_detection_stages(config, c->replay ? replay_frames : camera_configured, error);
   if (!stages) return nullptr;
   c->set_laser_model(stages->model_path, stages->model_crc32);
-  spdlog::info("laser model: {} (crc32 {})", stages->model_path, stages->model_crc32);
+  spdlog::info("laser model: {} ({}, crc32 {})", stages->model_path, stages->model_kind, stages->model_crc32);
 
   auto sender = output::UdpSender::open(wiring::sender_options(config.alarm));
   if (!sender) {

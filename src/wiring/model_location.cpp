@@ -38,12 +38,19 @@ std::string ModelSearch::error(std::string_view key) const {
 ModelSearch locate_model(const std::optional<std::string>& configured, std::string_view file_name) {
   ModelSearch search;
   std::vector<std::filesystem::path> places;
+  const auto installed = [&](const std::filesystem::path& name) {
+    if (const auto dir = executable_directory())
+      places.push_back((*dir / ".." / "share" / "ugvwatch" / name).lexically_normal());
+    places.push_back(std::filesystem::path(UGVWATCH_INSTALL_DATADIR) / "ugvwatch" / name);
+  };
   if (configured) {
     places.emplace_back(*configured);
+    // A bare file name is also looked for among the installed models, so that the shipped
+    // alternatives (the cutout networks beside the boosted model) are chosen by name alone.
+    const std::filesystem::path name(*configured);
+    if (!name.empty() && !name.has_parent_path() && name.filename() == name) installed(name);
   } else {
-    if (const auto dir = executable_directory())
-      places.push_back((*dir / ".." / "share" / "ugvwatch" / file_name).lexically_normal());
-    places.push_back(std::filesystem::path(UGVWATCH_INSTALL_DATADIR) / "ugvwatch" / file_name);
+    installed(std::filesystem::path(file_name));
   }
   for (auto& place : places) {
     if (std::find(search.tried.begin(), search.tried.end(), place) != search.tried.end()) continue;
@@ -57,20 +64,24 @@ ModelSearch locate_model(const std::optional<std::string>& configured, std::stri
 }
 
 ModelSearch locate_laser_model(const std::optional<std::string>& configured) {
-  return locate_model(configured, "laser-model.txt");
+  return locate_model(configured, "laser-ensemble.txt");
 }
 
-std::string file_digest(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return {};
+std::string file_digest(const std::filesystem::path& path) { return files_digest({&path, 1}); }
+
+std::string files_digest(std::span<const std::filesystem::path> paths) {
   uLong crc = crc32(0L, Z_NULL, 0);
   std::array<char, 1 << 14> buffer{};
-  while (in) {
-    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    const auto n = in.gcount();
-    if (n > 0) crc = crc32(crc, reinterpret_cast<const Bytef*>(buffer.data()), static_cast<uInt>(n));
+  for (const auto& path : paths) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return {};
+    while (in) {
+      in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+      const auto n = in.gcount();
+      if (n > 0) crc = crc32(crc, reinterpret_cast<const Bytef*>(buffer.data()), static_cast<uInt>(n));
+    }
+    if (in.bad()) return {};
   }
-  if (in.bad()) return {};
   std::array<char, 9> text{};
   std::snprintf(text.data(), text.size(), "%08lx", static_cast<unsigned long>(crc));
   return text.data();

@@ -11,7 +11,7 @@
 #include "daemon_rig.hpp"
 #include "ugvwatch/evaluation/real_scans.hpp"
 #include "ugvwatch/laser/laser_detector.hpp"
-#include "ugvwatch/laser/model_io.hpp"
+#include "ugvwatch/laser/classifier.hpp"
 #include "ugvwatch/sim/recording_synthesizer.hpp"
 #include "ugvwatch/sim/scan_list_source.hpp"
 #include "ugvwatch/sim/sensor_profile.hpp"
@@ -23,6 +23,15 @@ namespace fs = std::filesystem;
 
 TEST_CASE("daemon: real scans replayed report per scan what the laser detector finds",
           "[daemon][replay][real]") {
+  // The boosted model by its path, and the shipped cutout networks by their bare file names, which
+  // the daemon finds among the installed models (the build tree's share/ugvwatch here).
+  const std::string model_setting =
+      GENERATE(as<std::string>{}, testing::shipped_laser_model(), "laser-cnn-cluster.cnn", "laser-cnn-point.cnn",
+               "laser-ensemble.txt");
+  INFO(model_setting);
+  const auto model_file = model_setting.find('/') == std::string::npos
+                              ? (fs::path(UGVWATCH_SOURCE_DIR) / "models" / model_setting).string()
+                              : model_setting;
   const auto dir =
       evaluation::real_laser_dir(fs::path(UGVWATCH_SOURCE_DIR) / ".." / "shared" / "data" / "real-laser");
   if (!dir) {
@@ -59,7 +68,7 @@ TEST_CASE("daemon: real scans replayed report per scan what the laser detector f
   // The shipped model at the shipped threshold: what a user's daemon runs on such scans.
   const auto config = testing::daemon_config(
       1, alarms.port(),
-      {"alarm.send_empty=true", "laser_model.path=\"" + testing::shipped_laser_model() + "\"",
+      {"alarm.send_empty=true", "laser_model.path=\"" + model_setting + "\"",
        "laser_model.threshold=" + std::to_string(config::LaserModelSettings{}.threshold)});
   testing::DaemonThread daemon(options, config);
   daemon.start();
@@ -72,7 +81,7 @@ TEST_CASE("daemon: real scans replayed report per scan what the laser detector f
   fs::remove_all(recording);
   REQUIRE(detections.size() == scans.size());
 
-  laser::LaserDetector detector(laser::load_model(testing::shipped_laser_model()),
+  laser::LaserDetector detector(laser::load_classifier(model_file),
                                 wiring::segmentation_params(config.segmentation));
   // The decision written out: P_laser at the threshold, or at keep_threshold near a human of the
   // scans of the last keep_seconds (docs/laser.md, "Keeping a person"), by the datagrams' stamps.
@@ -115,5 +124,5 @@ TEST_CASE("daemon: real scans replayed report per scan what the laser detector f
     humans += expected.size();
   }
   CHECK(humans > 0);
-  CHECK(kept > 0);  // the shipped hysteresis did keep some
+  if (model_setting == testing::shipped_laser_model()) CHECK(kept > 0);  // the shipped hysteresis did keep some
 }

@@ -23,9 +23,13 @@ namespace fs = std::filesystem;
 namespace {
 
 // Computed here with zlib directly, not with the daemon's own digest function.
-std::string crc32_of(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+// Of the files one after the other.
+std::string crc32_of(std::initializer_list<fs::path> paths) {
+  std::string bytes;
+  for (const auto& path : paths) {
+    std::ifstream in(path, std::ios::binary);
+    bytes.append(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   const auto crc = ::crc32(::crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(bytes.data()),
                            static_cast<uInt>(bytes.size()));
   std::array<char, 9> text{};
@@ -110,16 +114,17 @@ TEST_CASE("ugvwatchd from the build tree with the shipped config finds its model
   CHECK(hb.laser == SensorState::ok);
   CHECK_FALSE(hb.laser_reason);
   REQUIRE(hb.laser_model);
-  // The build tree's copy: build/share/ugvwatch/ beside build/bin/.
-  const auto expected =
-      (fs::path(UGVWATCH_DAEMON_PATH).parent_path().parent_path() / "share" / "ugvwatch" / "laser-model.txt")
-          .lexically_normal();
+  // The build tree's copy: build/share/ugvwatch/ beside build/bin/; the digest covers the ensemble
+  // file and its members.
+  const auto share = (fs::path(UGVWATCH_DAEMON_PATH).parent_path().parent_path() / "share" / "ugvwatch").lexically_normal();
+  const auto expected = share / "laser-ensemble.txt";
   CHECK(fs::equivalent(*hb.laser_model, expected));
   REQUIRE(hb.laser_model_crc32);
-  CHECK(*hb.laser_model_crc32 == crc32_of(expected));
+  CHECK(*hb.laser_model_crc32 == crc32_of({expected, share / "laser-model.txt", share / "laser-cnn-cluster.cnn"}));
   ::kill(daemon.pid(), SIGTERM);
   CHECK(daemon.finish(5s) == 0);
-  CHECK(daemon.err().find("laser model: " + expected.string() + " (crc32 " + *hb.laser_model_crc32 + ")") !=
+  CHECK(daemon.err().find("laser model: " + expected.string() + " (ensemble(boosted 0.5, cnn-cluster 0.5), crc32 " +
+                          *hb.laser_model_crc32 + ")") !=
         std::string::npos);
 }
 

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <filesystem>
+#include <span>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,5 +30,8 @@ struct ModelSearch {
 // A short digest of a file's bytes (CRC-32, 8 hex digits), so that the log and the heartbeat tell
 // which model a daemon runs; empty when the file cannot be read.
 [[nodiscard]] std::string file_digest(const std::filesystem::path& path);
+// The same over the files one after the other: an ensemble model and its members, so that the
+// digest changes when any of them does.
+[[nodiscard]] std::string files_digest(std::span<const std::filesystem::path> paths);
 
 }  // namespace ugvwatch::wiring
