@@ -30,13 +30,25 @@ void LaserDetector::detect(const Scan& scan, std::vector<LaserDetection>& out) {
       d.cluster.points.reserve(prepared_beams_);
     });
   }
-  resize_keeping_storage(out, clusters_.size(), spare_detections_);
-  for (std::size_t i = 0; i < clusters_.size(); ++i) {
+  const auto row = extractor_.size();
+  const auto n = clusters_.size();
+  // Sized with the clusters' storage, for the most clusters: no allocation once warm.
+  if (scores_.size() < std::max(most, n)) {
+    scores_.resize(std::max(most, n));
+    features_.resize(scores_.size() * row);
+  }
+  resize_keeping_storage(out, n, spare_detections_);
+  const std::span<double> features(features_.data(), n * row);
+  for (std::size_t i = 0; i < n; ++i) {
     // A copy into storage made for the largest cluster: no allocation (a swap would move the
     // segmenter's storage here and leave it to grow again).
     out[i].cluster = clusters_[i];
-    extractor_.compute(out[i].cluster, features_);
-    out[i].score = model_.score(features_);
+    extractor_.compute(out[i].cluster, features.subspan(i * row, row));
+  }
+  // All clusters of the scan at once: the trees are read once per scan, not once per cluster.
+  model_.classifier().score_rows(features, row, std::span<double>(scores_.data(), n));
+  for (std::size_t i = 0; i < n; ++i) {
+    out[i].score = scores_[i];
     out[i].probability = model_.platt().probability(out[i].score);
   }
 }

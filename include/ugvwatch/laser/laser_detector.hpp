@@ -36,7 +36,8 @@ class LaserDetector {
   std::vector<Cluster> clusters_;
   std::vector<LaserDetection> spare_detections_;  // storage of detections a scan had fewer of
   std::size_t prepared_beams_ = 0;                // the scan size the storage was made for
-  std::vector<double> features_;
+  std::vector<double> features_;  // one row per cluster, sized for the most clusters a scan can have
+  std::vector<double> scores_;    // one per cluster
 };
 
 }  // namespace ugvwatch::laser
