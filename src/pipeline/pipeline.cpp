@@ -15,6 +15,10 @@ namespace {
 constexpr auto kIdleWait = std::chrono::milliseconds(100);
 constexpr std::int64_t kSheddingReportNs = 1'000'000'000;
 constexpr std::size_t kReplayLookahead = 4;
+// How often a replay reader that found the queue full looks again. The queues hold many cycles'
+// worth (64 scans, 8 frames), so a millisecond starves nothing; at 200 µs the two readers' sleeps
+// and wake-ups took about 5 % of a replay's CPU (perf, clock_nanosleep and its scheduling).
+constexpr auto kReplayRoomPoll = std::chrono::milliseconds(1);
 
 // Preallocates every slot's buffers, so that no copy into the queue allocates after start.
 template <typename T, typename Prepare>
@@ -86,7 +90,7 @@ bool Pipeline::offer_scan(const Scan& scan) {
   Scan* slot = scans_.try_acquire();
   while (slot == nullptr && options_.timing == Timing::replay && running_) {
     if (thread_done_) break;  // a pipeline thread that died takes nothing any more
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
+    std::this_thread::sleep_for(kReplayRoomPoll);
     slot = scans_.try_acquire();
   }
   if (slot == nullptr) {
@@ -106,7 +110,7 @@ bool Pipeline::offer_frame(const Frame& frame) {
   // not counted as lost, so that the replay's heartbeats do not depend on when the reader stopped.
   while (slot == nullptr && options_.timing == Timing::replay && running_) {
     if (thread_done_) return false;
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
+    std::this_thread::sleep_for(kReplayRoomPoll);
     slot = frames_.try_acquire();
   }
   if (slot == nullptr) {

@@ -70,12 +70,7 @@ class BoostedClassifier {
   // each): the same sums in the same order, bit for bit, but tree after tree over all the rows. A
   // model of a few hundred trees is larger than a core's caches, so one sample after the other
   // fetched every tree from memory again for each cluster of a scan; here once per scan.
-  void score_rows(std::span<const double> features, std::size_t stride, std::span<double> scores) const {
-    for (double& s : scores) s = 0.0;
-    for (const auto& learner : learners_) {
-      for (std::size_t r = 0; r < scores.size(); ++r) scores[r] += learner.evaluate(features.subspan(r * stride, stride));
-    }
-  }
+  void score_rows(std::span<const double> features, std::size_t stride, std::span<double> scores) const;
   [[nodiscard]] const std::vector<WeakLearner>& learners() const { return learners_; }
   [[nodiscard]] FeatureMask used_features() const;
 
