@@ -19,6 +19,7 @@ constexpr std::size_t kReplayLookahead = 4;
 // worth (64 scans, 8 frames), so a millisecond starves nothing; at 200 µs the two readers' sleeps
 // and wake-ups took about 5 % of a replay's CPU (perf, clock_nanosleep and its scheduling).
 constexpr auto kReplayRoomPoll = std::chrono::milliseconds(1);
+constexpr std::size_t kReplaySlotsPerWorker = 8;
 
 // Preallocates every slot's buffers, so that no copy into the queue allocates after start.
 template <typename T, typename Prepare>
@@ -66,9 +67,10 @@ void Pipeline::start() {
   if (options_.timing == Timing::replay && options_.replay_workers > 0) {
     const auto frame_bytes =
         static_cast<std::size_t>(options_.frame_width) * static_cast<std::size_t>(options_.frame_height);
-    // Two cycles per worker: one it runs, one waiting for it, so that no worker waits for the
-    // pipeline thread to hand out the next; more would only hold more frames.
-    workers_ = std::make_unique<CycleWorkers>(options_.replay_workers, 2 * options_.replay_workers + 1, frame_bytes,
+    // Several cycles per worker: a cycle with many clusters in view takes ten times one without a
+    // frame, and while it runs at the head, the other workers go on only as far as there are free
+    // slots behind it.
+    workers_ = std::make_unique<CycleWorkers>(options_.replay_workers, kReplaySlotsPerWorker * options_.replay_workers, frame_bytes,
                                               wakeup_);
     // A camera stage that cannot be copied: cycles one by one, as live.
     if (!workers_->set_stages(*laser_, camera_.get())) workers_.reset();
