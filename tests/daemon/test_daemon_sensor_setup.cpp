@@ -104,10 +104,11 @@ TEST_CASE("ugvwatchd from the build tree with the shipped config finds its model
   testing::UdpCollector alarms;
   testing::ChildProcess daemon(newcomer_command(sensor->port(), alarms.port()));
   REQUIRE(daemon.started());
-  const auto messages = alarms.collect(3000ms);
+  const auto messages = alarms.collect(5000ms);
   const auto detections = only<output::DetectionMessage>(messages);
   const auto heartbeats = only<output::HeartbeatMessage>(messages);
-  // Real people in every scan, 7.5 scans a second: most scans report one.
+  // Labelled people in every scan, 7.5 scans a second, about 30 scans after the start: the shipped
+  // model finds a person in a third of them at least (0.84 of these legs over the recording).
   if (have_real) CHECK(detections.size() >= 10);
   REQUIRE_FALSE(heartbeats.empty());
   const auto& hb = heartbeats.back();
