@@ -83,7 +83,6 @@ void Pipeline::stop() {
   if (!thread_.joinable()) return;
   if (options_.timing == Timing::replay) end_of_input();
   running_ = false;
-  stopped_ = true;
   wakeup_.notify();
   thread_.join();
 }
@@ -91,7 +90,7 @@ void Pipeline::stop() {
 bool Pipeline::offer_scan(const Scan& scan) {
   ++scans_in_;
   Scan* slot = scans_.try_acquire();
-  while (slot == nullptr && options_.timing == Timing::replay && !stopped_) {
+  while (slot == nullptr && options_.timing == Timing::replay && running_) {
     if (thread_done_) break;  // a pipeline thread that died takes nothing any more
     std::this_thread::sleep_for(kReplayRoomPoll);
     slot = scans_.try_acquire();
@@ -111,7 +110,7 @@ bool Pipeline::offer_frame(const Frame& frame) {
   // On replay, once the pipeline has processed every scan no frame is needed any more: the camera
   // stream's tail (a recording may hold frames past its last scan) is left out, not waited for, and
   // not counted as lost, so that the replay's heartbeats do not depend on when the reader stopped.
-  while (slot == nullptr && options_.timing == Timing::replay && !stopped_) {
+  while (slot == nullptr && options_.timing == Timing::replay && running_) {
     if (thread_done_) return false;
     std::this_thread::sleep_for(kReplayRoomPoll);
     slot = frames_.try_acquire();

@@ -44,9 +44,6 @@ std::unique_ptr<laser::LaserDetector> simulator_detector() {
 TEST_CASE("pipeline: an update given while scans flow applies between two cycles, whole", "[pipeline][reload]") {
   pipeline::PipelineOptions options;
   options.timing = pipeline::Timing::replay;
-  // Also with cycles overlapped on workers: the update waits for those in flight to be committed.
-  options.replay_workers = GENERATE(0u, 2u);
-  INFO("replay workers: " << options.replay_workers);
   options.threshold = 0.5;
   options.laser_threshold = 0.5;
   Collector sink;

@@ -181,10 +181,6 @@ class Pipeline {
 
   std::thread thread_;
   std::atomic<bool> running_{false};
-  // stop() was called. A replay producer waits for room until then, also before start(): the
-  // daemon's readers begin while the pipeline is still being made, and a scan dropped then
-  // would change the replay's datagrams (its heartbeats count it, the cycles miss it).
-  std::atomic<bool> stopped_{false};
   std::atomic<bool> camera_live_{false};
   std::atomic<bool> input_ended_{false};
   std::atomic<bool> thread_done_{false};  // the pipeline thread has returned; set under idle_mutex_
