@@ -37,9 +37,6 @@ pipeline::PipelineOptions pipeline_options(const config::Config& c, bool replay)
   o.alarm_confirmation = decision.alarm_confirmation;
   o.frame_width = c.camera.width;
   o.frame_height = c.camera.height;
-  // On replay the workers run whole cycles side by side (docs/design.md, "Replay"); live, they
-  // share each cycle's camera stage instead (VisionStage), for the latency of every scan.
-  o.replay_workers = replay ? static_cast<std::size_t>(c.pipeline.workers) : 0;
   return o;
 }
 
@@ -346,11 +343,6 @@ int Daemon::run() {
   const auto t0 = monotonic_ns();
   components_->stop();
   cycles_ = components_->pipeline->stats().cycles;
-  {
-    // The final figures, for whoever asks after run() returned (tests, benchmarks).
-    std::lock_guard lock(stats_mutex_);
-    stats_ = components_->pipeline->stats();
-  }
   spdlog::info("stopped in {} ms after {} cycles", (monotonic_ns() - t0) / 1'000'000, cycles_.load());
   components_.reset();
   return 0;

@@ -26,10 +26,6 @@ VisionStage::~VisionStage() {
   for (auto& t : threads_) t.join();
 }
 
-std::unique_ptr<pipeline::CameraStage> VisionStage::clone() const {
-  return std::make_unique<VisionStage>(detector_->with_camera(detector_->camera()), calibration_, 0);
-}
-
 void VisionStage::run_share(std::size_t slot) {
   for (;;) {
     const auto i = next_.fetch_add(1);

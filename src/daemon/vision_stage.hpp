@@ -50,10 +50,6 @@ class VisionStage final : public pipeline::CameraStage {
   // The regions of the last classify(), for viewers (pipeline::CycleResult::regions).
   [[nodiscard]] std::span<const pipeline::CameraRegion> regions() const override { return regions_; }
 
-  // The same detector (its classifier shared, read-only) without helper threads: on replay each
-  // cycle worker classifies a whole cycle on its own thread.
-  [[nodiscard]] std::unique_ptr<pipeline::CameraStage> clone() const override;
-
   // Regions whose result was taken from the previous scan on the same frame, since construction.
   [[nodiscard]] std::uint64_t regions_reused() const { return regions_reused_; }
 

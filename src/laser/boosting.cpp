@@ -295,14 +295,6 @@ void WeakLearner::add_used_features(FeatureMask& mask) const {
 
 BoostedClassifier::BoostedClassifier(std::vector<WeakLearner> learners) : learners_(std::move(learners)) {}
 
-void BoostedClassifier::score_rows(std::span<const double> features, std::size_t stride,
-                                   std::span<double> scores) const {
-  for (double& s : scores) s = 0.0;
-  for (const auto& learner : learners_) {
-    for (std::size_t r = 0; r < scores.size(); ++r) scores[r] += learner.evaluate(features.subspan(r * stride, stride));
-  }
-}
-
 FeatureMask BoostedClassifier::used_features() const {
   FeatureMask mask;
   for (const auto& learner : learners_) learner.add_used_features(mask);

@@ -15,9 +15,7 @@ LaserDetector::LaserDetector(LaserClassifier classifier, SegmentationParams segm
     auto& e = extractors_.emplace_back();
     if (const auto* model = std::get_if<Model>(&m)) {
       e.emplace(model->feature_set(), model->used_features());
-      feature_row_ = std::max(feature_row_, e->size());
-    } else {
-      window_points_ = std::max(window_points_, std::get<CnnModel>(m).info().cutout.points);
+      features_.resize(std::max(features_.size(), e->size()));
     }
   };
   std::visit(
@@ -48,15 +46,6 @@ void LaserDetector::detect(const Scan& scan, std::vector<LaserDetection>& out) {
       d.cluster.indices.reserve(prepared_beams_);
       d.cluster.points.reserve(prepared_beams_);
     });
-  }
-  // Scratch sized for the most clusters (and windows) a scan of this size can have: no allocation
-  // once warm.
-  if (scores_.size() < std::max(most, clusters_.size())) {
-    scores_.resize(std::max(most, clusters_.size()));
-    features_.resize(scores_.size() * feature_row_);
-    windows_.reserve(std::max(scores_.size(), beams) * window_points_);
-    outputs_.reserve(std::max(scores_.size(), beams) * 3);
-    owner_.reserve(beams);
   }
   resize_keeping_storage(out, clusters_.size(), spare_detections_);
   // A copy into storage made for the largest cluster: no allocation (a swap would move the
@@ -98,15 +87,11 @@ void LaserDetector::score(const Scan& scan, MemberClassifier& model, std::size_t
 
 void LaserDetector::score_boosted(const Model& model, FeatureExtractor& extractor,
                                   std::vector<LaserDetection>& out) {
-  const auto row = extractor.size();
-  const auto n = out.size();
-  const std::span<double> features(features_.data(), n * row);
-  for (std::size_t i = 0; i < n; ++i) extractor.compute(out[i].cluster, features.subspan(i * row, row));
-  // All clusters of the scan at once: the trees are read once per scan, not once per cluster.
-  model.classifier().score_rows(features, row, std::span<double>(scores_.data(), n));
-  for (std::size_t i = 0; i < n; ++i) {
-    out[i].score = scores_[i];
-    out[i].probability = model.platt().probability(out[i].score);
+  const auto features = std::span(features_).first(extractor.size());
+  for (auto& d : out) {
+    extractor.compute(d.cluster, features);
+    d.score = model.score(features);
+    d.probability = model.platt().probability(d.score);
   }
 }
 

@@ -15,11 +15,6 @@ namespace {
 constexpr auto kIdleWait = std::chrono::milliseconds(100);
 constexpr std::int64_t kSheddingReportNs = 1'000'000'000;
 constexpr std::size_t kReplayLookahead = 4;
-// How often a replay reader that found the queue full looks again. The queues hold many cycles'
-// worth (64 scans, 8 frames), so a millisecond starves nothing; at 200 µs the two readers' sleeps
-// and wake-ups took about 5 % of a replay's CPU (perf, clock_nanosleep and its scheduling).
-constexpr auto kReplayRoomPoll = std::chrono::milliseconds(1);
-constexpr std::size_t kReplaySlotsPerWorker = 8;
 
 // Preallocates every slot's buffers, so that no copy into the queue allocates after start.
 template <typename T, typename Prepare>
@@ -64,17 +59,6 @@ Pipeline::Pipeline(PipelineOptions options, std::unique_ptr<laser::LaserDetector
 Pipeline::~Pipeline() { stop(); }
 
 void Pipeline::start() {
-  if (options_.timing == Timing::replay && options_.replay_workers > 0) {
-    const auto frame_bytes =
-        static_cast<std::size_t>(options_.frame_width) * static_cast<std::size_t>(options_.frame_height);
-    // Several cycles per worker: a cycle with many clusters in view takes ten times one without a
-    // frame, and while it runs at the head, the other workers go on only as far as there are free
-    // slots behind it.
-    workers_ = std::make_unique<CycleWorkers>(options_.replay_workers, kReplaySlotsPerWorker * options_.replay_workers, frame_bytes,
-                                              wakeup_);
-    // A camera stage that cannot be copied: cycles one by one, as live.
-    if (!workers_->set_stages(*laser_, camera_.get())) workers_.reset();
-  }
   running_ = true;
   thread_ = std::thread([this] { run(); });
 }
@@ -92,7 +76,7 @@ bool Pipeline::offer_scan(const Scan& scan) {
   Scan* slot = scans_.try_acquire();
   while (slot == nullptr && options_.timing == Timing::replay && running_) {
     if (thread_done_) break;  // a pipeline thread that died takes nothing any more
-    std::this_thread::sleep_for(kReplayRoomPoll);
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
     slot = scans_.try_acquire();
   }
   if (slot == nullptr) {
@@ -112,7 +96,7 @@ bool Pipeline::offer_frame(const Frame& frame) {
   // not counted as lost, so that the replay's heartbeats do not depend on when the reader stopped.
   while (slot == nullptr && options_.timing == Timing::replay && running_) {
     if (thread_done_) return false;
-    std::this_thread::sleep_for(kReplayRoomPoll);
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
     slot = frames_.try_acquire();
   }
   if (slot == nullptr) {
@@ -306,19 +290,12 @@ void Pipeline::loop() {
     }
     wakeup_.wait_for(wait);
     ++loop_ticks_;
-    if (workers_) {
-      settle_update();
-    } else {
-      apply_pending_update();
-    }
+    apply_pending_update();
     // Read before draining: every offer made before end_of_input() is then in this drain.
     const bool ended = input_ended_.load();
     drain(now);
     shed();
-    if (workers_) overlap_cycles(now);
-    while (!workers_) {
-      const auto pair = sync_.ready(now);
-      if (!pair) break;
+    while (const auto pair = sync_.ready(now)) {
       apply_pending_update();
       if (before_cycle_) before_cycle_();
       const bool skip_vision = backlog_left_ > 0;
@@ -340,71 +317,8 @@ void Pipeline::loop() {
       idle_cv_.notify_all();
     }
     if (!running_ && options_.timing == Timing::live) break;
-    if (ended && sync_.waiting_scans() == 0 && (!workers_ || workers_->idle())) break;
+    if (ended && sync_.waiting_scans() == 0) break;
   }
-}
-
-void Pipeline::overlap_cycles(std::int64_t& now) {
-  commit_finished();
-  for (;;) {
-    // An update waits for the cycles in flight (settle_update()), so none is handed out meanwhile.
-    if (update_pending_.load()) {
-      settle_update();
-      if (!workers_) return;  // the new camera stage cannot be copied: on one by one
-    }
-    CycleSlot* slot = workers_->free_slot();
-    if (slot == nullptr) break;
-    const auto pair = sync_.ready(now);
-    if (!pair) break;
-    if (before_cycle_) before_cycle_();
-    // Copies into storage the slot keeps (no allocation once warm): the synchronizer's scan is
-    // recycled at release_head(), and its frame may go before the worker is done.
-    slot->scan = *pair->scan;
-    slot->has_frame = pair->frame != nullptr;
-    if (pair->frame != nullptr) slot->frame = *pair->frame;
-    workers_->submit();
-    sync_.release_head();
-    drain(now);
-    commit_finished();
-  }
-}
-
-void Pipeline::commit_finished() {
-  while (CycleSlot* slot = workers_->finished_head()) {
-    commit(*slot);
-    workers_->release_head();
-  }
-}
-
-void Pipeline::commit(CycleSlot& slot) {
-  // The same boundaries as a cycle run on this thread (loop(), run_camera_stage()), counted here,
-  // in scan order, so that the heartbeats' counts do not depend on the workers' timing.
-  if (slot.cycle_error) {
-    if (cycle_errors_++ % 100 == 0) spdlog::error("cycle of scan {} failed: {}", slot.scan.seq, *slot.cycle_error);
-    return;
-  }
-  try {
-    if (slot.vision_error) count_vision_error(std::move(*slot.vision_error));
-    finish_cycle(slot.scan, slot.has_frame ? &slot.frame : nullptr, slot.detections, slot.p_camera, slot.regions,
-                 slot.camera_ran, false);
-    ++overlapped_;
-  } catch (const std::exception& e) {
-    if (cycle_errors_++ % 100 == 0) spdlog::error("cycle of scan {} failed: {}", slot.scan.seq, e.what());
-  } catch (...) {
-    if (cycle_errors_++ % 100 == 0) spdlog::error("cycle of scan {} failed: unknown exception", slot.scan.seq);
-  }
-}
-
-void Pipeline::settle_update() {
-  if (!update_pending_.load()) return;
-  while (!workers_->idle()) {
-    commit_finished();
-    if (workers_->idle()) break;
-    wakeup_.wait_for(std::chrono::milliseconds(1));
-  }
-  apply_pending_update();
-  // The workers' stages are copies of the running ones: made again from what the update left.
-  if (!workers_->set_stages(*laser_, camera_.get())) workers_.reset();
 }
 
 void Pipeline::run_camera_stage(const Frame& frame) {
@@ -420,10 +334,6 @@ void Pipeline::run_camera_stage(const Frame& frame) {
     what = "unknown exception";
   }
   p_camera_.assign(detections_.size(), std::nullopt);
-  count_vision_error(std::move(what));
-}
-
-void Pipeline::count_vision_error(std::string what) {
   if (vision_errors_++ % 100 == 0) spdlog::error("camera stage failed, cycle run laser-only: {}", what);
   std::lock_guard lock(error_mutex_);
   last_vision_error_ = std::move(what);
@@ -438,35 +348,27 @@ void Pipeline::process(const Scan& scan, const Frame* frame, bool skip_vision) {
   laser_->detect(scan, detections_);
   // As much room as the detector made for the most clusters a scan can have: no cycle allocates.
   if (p_camera_.capacity() < detections_.capacity()) p_camera_.reserve(detections_.capacity());
-  p_camera_.assign(detections_.size(), std::nullopt);
-  const bool camera_ran = frame != nullptr && camera_ != nullptr && !skip_vision;
-  if (camera_ran) run_camera_stage(*frame);
-  finish_cycle(scan, frame, detections_, p_camera_, camera_ran ? camera_->regions() : std::span<const CameraRegion>{},
-               camera_ran, skip_vision);
-}
-
-void Pipeline::finish_cycle(const Scan& scan, const Frame* frame, const std::vector<laser::LaserDetection>& detections,
-                            const std::vector<std::optional<double>>& p_camera, std::span<const CameraRegion> regions,
-                            bool camera_ran, bool skip_vision) {
-  if (result_.clusters.capacity() < detections.capacity()) result_.clusters.reserve(detections.capacity());
-  if (seen_humans_.capacity() < detections.capacity()) {
-    seen_humans_.reserve(detections.capacity());
-    alarm_confirmation_.reserve(detections.capacity());
-    laser_hysteresis_.reserve(detections.capacity());
+  if (result_.clusters.capacity() < detections_.capacity()) result_.clusters.reserve(detections_.capacity());
+  if (seen_humans_.capacity() < detections_.capacity()) {
+    seen_humans_.reserve(detections_.capacity());
+    alarm_confirmation_.reserve(detections_.capacity());
+    laser_hysteresis_.reserve(detections_.capacity());
   }
+  p_camera_.assign(detections_.size(), std::nullopt);
   result_.had_frame = frame != nullptr;
   result_.vision_skipped = skip_vision && frame != nullptr && camera_ != nullptr;
+  if (frame != nullptr && camera_ != nullptr && !skip_vision) run_camera_stage(*frame);
   if (result_.vision_skipped) ++vision_shed_;
   if (frame != nullptr) ++paired_;
 
   result_.scan_seq = scan.seq;
   result_.stamp_ns = scan.host_ns;
   result_.received_ns = scan.received_ns;
-  result_.clusters.resize(detections.size());
+  result_.clusters.resize(detections_.size());
   seen_humans_.clear();
   laser_hysteresis_.begin_scan(scan.host_ns);
-  for (std::size_t i = 0; i < detections.size(); ++i) {
-    const auto& d = detections[i];
+  for (std::size_t i = 0; i < detections_.size(); ++i) {
+    const auto& d = detections_[i];
     auto& c = result_.clusters[i];
     c.index = i;
     c.x = d.cluster.centroid.x;
@@ -474,7 +376,7 @@ void Pipeline::finish_cycle(const Scan& scan, const Frame* frame, const std::vec
     c.range_m = d.cluster.range_m;
     c.bearing_rad = d.cluster.bearing_rad;
     c.p_laser = d.probability;
-    c.p_camera = p_camera[i];
+    c.p_camera = p_camera_[i];
     c.p = fusion::fuse(options_.fusion_rule, c.p_laser, c.p_camera);
     // Judged by the laser alone, a cluster meets the laser's own operating point (laser_model.threshold,
     // measured on held-out real scans; docs/evaluation.md), not the fusion's; near a human of the
@@ -492,9 +394,10 @@ void Pipeline::finish_cycle(const Scan& scan, const Frame* frame, const std::vec
   result_.alarm = alarm_confirmation_.update(seen_humans_);
   result_.scan = &scan;
   result_.frame = frame;
-  result_.detections = detections;
-  result_.regions = camera_ran ? regions : std::span<const CameraRegion>{};
-  if (result_.regions.size() != detections.size()) result_.regions = {};
+  result_.detections = detections_;
+  const bool camera_ran = frame != nullptr && camera_ != nullptr && !skip_vision;
+  result_.regions = camera_ran ? camera_->regions() : std::span<const CameraRegion>{};
+  if (result_.regions.size() != detections_.size()) result_.regions = {};
   sink_.on_cycle(result_);
   result_.scan = nullptr;
   result_.frame = nullptr;
@@ -523,7 +426,6 @@ PipelineStats Pipeline::stats() const {
   s.paired = paired_;
   s.vision_errors = vision_errors_;
   s.cycle_errors = cycle_errors_;
-  s.overlapped = overlapped_;
   const auto last_shed = last_shed_mono_ns_.load();
   s.shedding = last_shed != 0 && monotonic_ns() - last_shed < kSheddingReportNs;
   // On the stack, and partially ordered rather than sorted: stats() runs on every tick of the

@@ -35,10 +35,6 @@ endif()
 # The vision stage on its own: its header is the daemon's, not the library's public one.
 ugvwatch_test(test_vision_stage SOURCES test_vision_stage.cpp LIBS ugvwatch_daemon TIMEOUT 60)
 target_include_directories(test_vision_stage PRIVATE ${PROJECT_SOURCE_DIR}/src/daemon)
-# Replay's overlapped cycles against cycles one by one, with the daemon's vision stage.
-ugvwatch_test(test_replay_overlap SOURCES test_replay_overlap.cpp LIBS ugvwatch_daemon ugvwatch_sim_camera TIMEOUT 180)
-target_include_directories(test_replay_overlap PRIVATE ${PROJECT_SOURCE_DIR}/src/daemon)
-target_compile_definitions(test_replay_overlap PRIVATE UGVWATCH_TEST_CACHE="${CMAKE_CURRENT_BINARY_DIR}/cache-overlap")
 # The serial transport as processes: `ugvwatch sim --pty`, `ugvwatch scip-dump --laser serial://`
 # and ugvwatchd on the pty.
 ugvwatch_test(test_daemon_serial SOURCES test_serial_processes.cpp

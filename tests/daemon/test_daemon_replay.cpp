@@ -6,7 +6,6 @@
 
 #include "daemon_rig.hpp"
 #include "ugvwatch/sim/recording_synthesizer.hpp"
-#include "ugvwatch/sim/scene_camera.hpp"
 
 using namespace ugvwatch;
 using namespace std::chrono_literals;
@@ -32,14 +31,12 @@ std::vector<output::DetectionMessage> detections_of(const std::vector<output::Al
   return out;
 }
 
-std::vector<std::string> replay_run(const fs::path& recording, std::vector<output::AlarmMessage>* parsed = nullptr,
-                                    const std::vector<std::string>& sets = {},
-                                    pipeline::PipelineStats* stats = nullptr) {
+std::vector<std::string> replay_run(const fs::path& recording, std::vector<output::AlarmMessage>* parsed = nullptr) {
   testing::UdpCollector alarms;
   daemon::DaemonOptions options;
   options.replay_directory = recording.string();
   options.replay_speed = 0;
-  testing::DaemonThread daemon(options, testing::daemon_config(1, alarms.port(), sets));
+  testing::DaemonThread daemon(options, testing::daemon_config(1, alarms.port()));
   daemon.start();
   std::vector<std::string> raw;
   std::vector<output::AlarmMessage> messages;
@@ -52,7 +49,6 @@ std::vector<std::string> replay_run(const fs::path& recording, std::vector<outpu
   messages.insert(messages.end(), rest.begin(), rest.end());
   CHECK(daemon.join() == 0);
   if (parsed) *parsed = messages;
-  if (stats) *stats = daemon.daemon().pipeline_stats();
   return raw;
 }
 
@@ -155,61 +151,4 @@ TEST_CASE("daemon: a recording replayed pass after pass repeats every pass, came
     if (hb != nullptr && detections_seen > 120 && hb->frames_hz > 20.0) ++paired_heartbeats_second_pass;
   }
   CHECK(paired_heartbeats_second_pass >= 2);
-}
-
-TEST_CASE("daemon: replays of a recording with frames, cycles overlapped on the workers, send the same datagrams",
-          "[daemon][replay][camera][overlap]") {
-  // Where gym_static's walker crosses in front of the robot, seen by a camera of semi-synthetic
-  // frames (real pedestrians), 30 fps: the vision stage has people to judge, and a frame often
-  // serves two scans.
-  constexpr auto kScene = sim::ScenarioKind::gym_static;
-  constexpr std::uint64_t kSeed = 4;
-  constexpr std::int64_t kSceneStartNs = 30'000'000'000;
-  const auto dir = fs::temp_directory_path() / ("ugvwatch-overlap-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  const auto defaults = testing::daemon_config(1, 1);
-  const auto renderer = std::make_shared<sim::SceneFrameRenderer>(
-      defaults.calibration, defaults.camera.width, defaults.camera.height,
-      sim::load_sample_sprites(fs::path(UGVWATCH_TEST_CACHE) / "sprites"));
-  auto scene = std::make_shared<sim::SceneSimulator>(kScene, kSeed);
-  sim::SynthesisOptions synthesis;
-  synthesis.scene = kScene;
-  synthesis.seed = kSeed;
-  synthesis.source = std::make_shared<sim::SceneScanSource>(kScene, kSeed, kSceneStartNs);
-  synthesis.seconds = 4;
-  synthesis.camera_fps = 30;
-  synthesis.render_frame = [&](std::int64_t scene_ns, Frame& frame) {
-    renderer->render(scene->scan_at(kSceneStartNs + scene_ns), static_cast<std::uint64_t>(scene_ns), frame);
-  };
-  REQUIRE(sim::synthesize_recording(dir, synthesis));
-
-  // pipeline.workers = 2: on replay, two cycle workers.
-  const std::vector<std::string> sets = {"camera.backend=\"aravis\"", "camera.fps=30.0", "alarm.send_empty=true",
-                                         "pipeline.workers=2"};
-  std::vector<output::AlarmMessage> parsed;
-  pipeline::PipelineStats first_stats, second_stats;
-  const auto first = replay_run(dir, &parsed, sets, &first_stats);
-  const auto second = replay_run(dir, nullptr, sets, &second_stats);
-  fs::remove_all(dir);
-
-  CHECK(first_stats.cycles == 160);
-  CHECK(first_stats.overlapped == first_stats.cycles);
-  CHECK(second_stats.overlapped == second_stats.cycles);
-  CHECK(first_stats.paired > 100);
-  REQUIRE(first.size() == second.size());
-  for (std::size_t i = 0; i < first.size(); ++i) {
-    INFO("datagram " << i);
-    CHECK(without_sent_ns(first[i]) == without_sent_ns(second[i]));
-  }
-  // In scan order, and the camera judged people in them.
-  std::size_t humans_with_camera = 0;
-  std::optional<std::int64_t> last_stamp;
-  for (const auto& d : detections_of(parsed)) {
-    if (last_stamp) CHECK(d.stamp_ns > *last_stamp);
-    last_stamp = d.stamp_ns;
-    for (const auto& h : d.humans) humans_with_camera += h.p_camera.has_value() ? 1 : 0;
-  }
-  INFO(humans_with_camera << " humans with P_camera");
-  CHECK(detections_of(parsed).size() == 160);
-  CHECK(humans_with_camera >= 10);
 }

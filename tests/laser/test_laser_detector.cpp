@@ -4,7 +4,6 @@
 #include "random.hpp"
 #include "scene.hpp"
 #include "ugvwatch/laser/laser_detector.hpp"
-#include "ugvwatch/laser/model_io.hpp"
 #include "ugvwatch/laser/training.hpp"
 
 using namespace ugvwatch;
@@ -90,29 +89,4 @@ TEST_CASE("laser: the detector scores a person above a wall and a pole in one sc
   detector.detect(cast.scan, reused);
   REQUIRE(reused.size() == detections.size());
   for (std::size_t i = 0; i < reused.size(); ++i) CHECK(reused[i].score == detections[i].score);
-}
-
-TEST_CASE("laser: the shipped model scores a scan's clusters all at once as it scores each alone, bit for bit",
-          "[laser][detector]") {
-  // 400 trees of 16 splits: scored tree after tree over the scan's clusters (score_rows), each
-  // cluster's sum must still be the one score() adds up for it alone.
-  const auto model = load_model(std::string(UGVWATCH_SOURCE_DIR) + "/models/laser-model.txt");
-  REQUIRE(model.classifier().learners().size() >= 100);
-  LaserDetector detector(model);
-  Random rng(7);
-  Scene scene;
-  for (int i = 0; i < 6; ++i) add_person(scene, rng.uniform(1.5, 9.0), rng.uniform(-1.4, 1.4), rng.uniform(0.0, 0.25));
-  scene.add(Wall{-2.0, 5.0, 6.0, 5.0});
-  scene.add(Circle{3.0, -2.0, 0.4});
-  scene.add(Circle{-1.0, -3.0, 0.2});
-  const auto detections = detector.detect(scene.cast().scan);
-  REQUIRE(detections.size() >= 8);
-  std::size_t human = 0;
-  for (const auto& d : detections) {
-    CHECK(d.score == model.score(compute_features(d.cluster, model.feature_set())));
-    CHECK(d.probability == model.platt().probability(d.score));
-    if (d.probability >= 0.5) ++human;
-  }
-  CHECK(human > 0);
-  CHECK(human < detections.size());
 }

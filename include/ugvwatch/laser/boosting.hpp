@@ -66,11 +66,6 @@ class BoostedClassifier {
     for (const auto& learner : learners_) sum += learner.evaluate(features);
     return sum;
   }
-  // score() of each of scores.size() samples, their features row after row (`stride` values
-  // each): the same sums in the same order, bit for bit, but tree after tree over all the rows. A
-  // model of a few hundred trees is larger than a core's caches, so one sample after the other
-  // fetched every tree from memory again for each cluster of a scan; here once per scan.
-  void score_rows(std::span<const double> features, std::size_t stride, std::span<double> scores) const;
   [[nodiscard]] const std::vector<WeakLearner>& learners() const { return learners_; }
   [[nodiscard]] FeatureMask used_features() const;
 

@@ -46,10 +46,7 @@ class LaserDetector {
   std::vector<Cluster> clusters_;
   std::vector<LaserDetection> spare_detections_;  // storage of detections a scan had fewer of
   std::size_t prepared_beams_ = 0;                // the scan size the storage was made for
-  std::size_t feature_row_ = 0;    // the widest boosted member's features
-  std::size_t window_points_ = 0;  // the widest network member's window
-  std::vector<double> features_;   // one row per cluster
-  std::vector<double> scores_;     // one per cluster
+  std::vector<double> features_;
   std::vector<float> windows_;      // cutouts of one scan, one after the other
   std::vector<float> outputs_;      // the network's outputs for them
   std::vector<std::size_t> owner_;  // point form: the cluster of each window

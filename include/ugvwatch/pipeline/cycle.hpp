@@ -2,7 +2,6 @@
 #pragma once
 
 #include <cstdint>
-#include <memory>
 #include <optional>
 #include <span>
 #include <vector>
@@ -57,8 +56,8 @@ struct CycleResult {
 };
 
 // The camera half of a cycle: for each laser cluster, whether the camera saw it and P_camera.
-// Called on one thread at a time (the pipeline thread, or on replay a cycle worker with a clone of
-// its own); an implementation may use worker threads inside, and must keep their exceptions on them. An exception out of classify() makes that cycle laser-only; the
+// Called on the pipeline thread; an implementation may use worker threads inside, and must keep
+// their exceptions on them. An exception out of classify() makes that cycle laser-only; the
 // pipeline counts it (PipelineStats::vision_errors) and goes on (docs/reliability.md).
 class CameraStage {
  public:
@@ -68,10 +67,6 @@ class CameraStage {
                         std::span<std::optional<double>> p_camera) = 0;
   // The regions of the last classify(), one per detection; empty if the stage does not tell.
   [[nodiscard]] virtual std::span<const CameraRegion> regions() const { return {}; }
-  // A stage of its own for another thread, giving the same results (replay's overlapped cycles,
-  // ugvwatch/pipeline/cycle_workers.hpp); nullptr when the stage cannot be copied, and the
-  // pipeline then runs its cycles one after the other.
-  [[nodiscard]] virtual std::unique_ptr<CameraStage> clone() const { return nullptr; }
 };
 
 // Receives every cycle in scan order, on the pipeline thread. Must not block.

@@ -35,7 +35,6 @@
 #include "ugvwatch/pipeline/alarm_zone.hpp"
 #include "ugvwatch/pipeline/human_hysteresis.hpp"
 #include "ugvwatch/pipeline/cycle.hpp"
-#include "ugvwatch/pipeline/cycle_workers.hpp"
 #include "ugvwatch/pipeline/scan_frame_synchronizer.hpp"
 #include "ugvwatch/pipeline/shed_policy.hpp"
 #include "ugvwatch/common/spsc_pool_queue.hpp"
@@ -62,10 +61,6 @@ struct PipelineOptions {
   AlarmConfirmationOptions alarm_confirmation;  // default: every human in the zone alarms at once
   int frame_width = 752;   // frames are preallocated at this size
   int frame_height = 480;
-  // Replay only: cycles overlap on so many worker threads (ugvwatch/pipeline/cycle_workers.hpp),
-  // the pipeline thread committing them in scan order. 0: one cycle after the other. Live cycles
-  // never overlap: each scan's datagram goes out as soon as its own cycle is done.
-  std::size_t replay_workers = 0;
 };
 
 // How a cycle's clusters are judged; a reload changes it between two cycles.
@@ -101,7 +96,6 @@ struct PipelineStats {
   std::uint64_t paired = 0;            // cycles with a frame
   std::uint64_t vision_errors = 0;     // cycles the camera stage failed in (run laser-only instead)
   std::uint64_t cycle_errors = 0;      // cycles that failed outside the camera stage (no datagram)
-  std::uint64_t overlapped = 0;        // replay: cycles whose detection ran on a cycle worker
   bool shedding = false;               // a shed happened in the last second
   double latency_ms_p50 = 0;           // scan received → cycle done, over the last 10 s
   double latency_ms_p99 = 0;
@@ -153,18 +147,7 @@ class Pipeline {
   void drain(std::int64_t& now_ns);
   void shed();
   void process(const Scan& scan, const Frame* frame, bool skip_vision);
-  // The part of a cycle after detection: fusion and the decisions with history, then the sink.
-  void finish_cycle(const Scan& scan, const Frame* frame, const std::vector<laser::LaserDetection>& detections,
-                    const std::vector<std::optional<double>>& p_camera, std::span<const CameraRegion> regions,
-                    bool camera_ran, bool skip_vision);
   void run_camera_stage(const Frame& frame);
-  void count_vision_error(std::string what);
-  // Replay with cycle workers: hands ready scans to the workers and commits finished cycles.
-  void overlap_cycles(std::int64_t& now);
-  void commit_finished();
-  void commit(CycleSlot& slot);
-  // A pending update with cycles in flight: they are committed first, so that it comes between two cycles.
-  void settle_update();
   void apply_pending_update();
   std::int64_t now_ns() const;
   void record_latency(std::int64_t ns);
@@ -190,7 +173,6 @@ class Pipeline {
   std::int64_t replay_scan_time_ = 0;
   std::int64_t replay_frame_time_ = 0;
 
-  std::unique_ptr<CycleWorkers> workers_;  // replay with overlap only; null: cycles one by one
   std::vector<laser::LaserDetection> detections_;
   std::vector<std::optional<double>> p_camera_;
   CycleResult result_;
@@ -207,7 +189,7 @@ class Pipeline {
   std::vector<std::unique_ptr<CameraStage>> replaced_cameras_;          // guarded by update_mutex_
 
   std::atomic<std::uint64_t> scans_in_{0}, frames_in_{0}, scans_dropped_{0}, frames_dropped_{0}, scans_shed_{0},
-      vision_shed_{0}, cycles_{0}, loop_ticks_{0}, paired_{0}, vision_errors_{0}, cycle_errors_{0}, overlapped_{0};
+      vision_shed_{0}, cycles_{0}, loop_ticks_{0}, paired_{0}, vision_errors_{0}, cycle_errors_{0};
   mutable std::mutex error_mutex_;
   std::string last_vision_error_;  // guarded by error_mutex_
   std::atomic<std::int64_t> last_shed_mono_ns_{0};
