@@ -9,6 +9,7 @@
 #include "config_options.hpp"
 #include "subcommands.hpp"
 #include "ugvwatch/evaluation/fusion_report.hpp"
+#include "ugvwatch/evaluation/held_out_comparison.hpp"
 #include "ugvwatch/evaluation/laser_report.hpp"
 #include "ugvwatch/evaluation/real_scans.hpp"
 #include "ugvwatch/evaluation/training_scenes.hpp"
@@ -51,6 +52,12 @@ struct Options {
   std::string sprite_cache = (std::filesystem::temp_directory_path() / "ugvwatch-sprites").string();
   bool skip_fusion = false;
   bool skip_tracking = false;
+  // Classifiers side by side on held-out real blocks: NAME=DIR, DIR holding block-K.* and all.*.
+  std::vector<std::string> held_out;
+  std::size_t held_out_blocks = 4;
+  std::vector<std::string> held_out_scenarios{"gym_static", "gym_moving", "outdoor_moving", "cluttered_room"};
+  std::size_t held_out_sim_scans = 300;
+  std::size_t held_out_sim_stride = 10;
 };
 
 // Frame backgrounds (index into the synthesizer's defaults): a street for the outdoor scene, a
@@ -112,6 +119,47 @@ void progress(std::string_view line) {
   std::cerr << "eval: " << line << std::endl;
 }
 
+// --held-out NAME=DIR ...: the classifiers side by side on the real recordings' held-out time
+// blocks and on simulated scenes (docs/evaluation.md, "Classifiers side by side in ugvwatch eval").
+// Returns the exit code of a bad argument (2) or missing data (1), else 0.
+int add_held_out(const Options& o, const config::Config& config, ev::Report& report) {
+  const auto real_dir = ev::real_laser_dir(o.real_dir);
+  if (!real_dir) {
+    std::cerr << "ugvwatch eval: --held-out needs the real recordings (--real-dir or UGVWATCH_REAL_LASER_DIR)\n";
+    return 1;
+  }
+  ev::HeldOutComparisonPlan plan;
+  plan.segmentation = wiring::segmentation_params(config.segmentation);
+  try {
+    for (const auto& arg : o.held_out) {
+      const auto eq = arg.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == arg.size()) {
+        std::cerr << "ugvwatch eval: --held-out: '" << arg << "' is not NAME=DIR\n";
+        return 2;
+      }
+      plan.classifiers.push_back(ev::find_held_out_classifier(arg.substr(0, eq), arg.substr(eq + 1), o.held_out_blocks));
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "ugvwatch eval: " << e.what() << "\n";
+    return 2;
+  }
+  for (const auto& name : o.held_out_scenarios) {
+    if (!ev::is_scene_name(name)) {
+      std::cerr << "ugvwatch eval: --held-out-scenarios: unknown scene '" << name << "'\n";
+      return 2;
+    }
+    plan.simulated.push_back({name, o.seed, o.held_out_sim_scans, o.held_out_sim_stride, {}});
+  }
+  ev::RealCorpusOptions corpus_options;
+  corpus_options.blocks = o.held_out_blocks;
+  corpus_options.keep_scans = true;
+  const ev::RealCorpus corpus = ev::load_real_corpus(*real_dir, plan.segmentation, corpus_options, progress);
+  plan.corpus = &corpus;
+  const auto results = ev::compare_held_out(plan, progress);
+  ev::add_held_out_comparison(report, o.out, plan, results);
+  return 0;
+}
+
 int run(const Options& o) {
   const auto config = o.config.load("ugvwatch eval");
   if (!config) return 2;
@@ -158,6 +206,9 @@ int run(const Options& o) {
     ev::Report report;
     report.heading(1, "Evaluation");
     ev::add_laser_evaluation(report, o.out, plan, progress);
+    if (!o.held_out.empty()) {
+      if (const int code = add_held_out(o, *config, report); code != 0) return code;
+    }
     ev::add_fusion_evaluation(report, o.out, fusion, progress);
     if (!o.skip_tracking) {
       // The daemon's tracker on the shipped laser model's humans, scored against the simulator.
@@ -237,6 +288,23 @@ Runner add_eval(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--skip-fusion", o->skip_fusion, "leave out the fusion tables and the camera calibration");
   sub->add_flag("--skip-tracking", o->skip_tracking, "leave out the tracking evaluation (CLEAR-MOT)");
+  sub->add_option("--held-out", o->held_out,
+                  "NAME=DIR: a laser classifier side by side with the others on held-out real time blocks; DIR "
+                  "holds block-K.* (a model of any kind trained without block K) for every block, and all.* (trained "
+                  "on all of them) for the simulated scenes; repeat for each classifier (tools/held-out-models)");
+  sub->add_option("--held-out-blocks", o->held_out_blocks, "time blocks the real recordings are cut into")
+      ->check(CLI::Range(2, 100))
+      ->capture_default_str();
+  sub->add_option("--held-out-scenarios", o->held_out_scenarios,
+                  "simulated scenes the all.* models are scored on, comma-separated")
+      ->delimiter(',')
+      ->capture_default_str();
+  sub->add_option("--held-out-sim-scans", o->held_out_sim_scans, "scans per simulated scene of the side by side")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--held-out-sim-stride", o->held_out_sim_stride, "every Nth scan of those scenes")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   return [o] { return run(*o); };
 }
 

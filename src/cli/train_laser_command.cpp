@@ -54,6 +54,8 @@ struct Options {
   std::optional<double> sim_per_real;    // with --real-dir: simulated samples per real one
   std::size_t splits = 2;
   std::size_t real_folds = 0;            // with --real-dir: time blocks of the nested folds (0: none)
+  std::optional<std::size_t> hold_out_block;  // with --real-dir: train without this time block
+  std::size_t real_blocks = 4;                // ... of so many
   std::vector<std::string> recipes{"0:20:2", "1:20:2", "1:60:4", "3:60:4", "1:150:4", "1:150:8"};
   double target_false_per_scan = 0.05;
   std::string report;                    // with --real-folds: where the tables go (Markdown, CSV)
@@ -90,6 +92,7 @@ std::string command_line(const Options& o) {
     out << " --real-folds " << o.real_folds << " --recipes " << joined(o.recipes) << " --target-false-per-scan "
         << o.target_false_per_scan;
   }
+  if (o.hold_out_block) out << " --hold-out-block " << *o.hold_out_block << " --real-blocks " << o.real_blocks;
   for (const auto& d : o.site_negatives) out << " --site-negatives " << std::filesystem::path(d).filename().string();
   if (!o.labels.empty()) out << " --labels " << o.labels;
   if (!o.recording.empty()) out << " --recording " << o.recording;
@@ -253,12 +256,17 @@ int run_with_real(const Options& o, const ev::LaserTrainingPlan& plan) {
   const ev::LaserDataset simulated = ev::build_simulated_dataset(plan.runs, plan.segmentation, progress);
   ev::RealCorpusOptions corpus_options;
   if (o.real_folds > 0) corpus_options.blocks = o.real_folds;
+  if (o.hold_out_block) corpus_options.blocks = o.real_blocks;
   const ev::RealCorpus corpus = ev::load_real_corpus(o.real_dir, plan.segmentation, corpus_options, progress);
   for (const auto& e : corpus.errors) std::cerr << "ugvwatch train-laser: skipped: " << e << "\n";
 
   ev::RealTrainingRecipe recipe{0.0, o.rounds, o.splits};
   std::optional<double> threshold;
-  const ev::LaserDataset real = ev::real_training_set(corpus, {});
+  // --hold-out-block: one model of a held-out comparison (ugvwatch eval --held-out), blind to that
+  // stretch of every recording.
+  const ev::BlockFilter blocks =
+      o.hold_out_block ? ev::BlockFilter::all_but({*o.hold_out_block}) : ev::BlockFilter{};
+  const ev::LaserDataset real = ev::real_training_set(corpus, blocks);
   if (o.real_folds > 0) {
     ev::RealFoldsPlan folds;
     folds.simulated = &simulated;
@@ -388,6 +396,11 @@ int run(const Options& o) {
   plan.seed = o.seed;
   plan.compare_feature_sets = !o.no_compare;
   plan.boosting.splits_per_learner = o.splits;
+  if (o.hold_out_block && (o.real_dir.empty() || o.real_folds > 0 || o.export_cutouts || *o.hold_out_block >= o.real_blocks)) {
+    std::cerr << "ugvwatch train-laser: --hold-out-block K needs --real-dir, K below --real-blocks (" << o.real_blocks
+              << "), no --real-folds (the nested folds hold out every block in turn) and no --export-cutouts (its windows carry their blocks: tools/train-laser-cnn --hold-out-block)\n";
+    return 2;
+  }
   if (o.export_cutouts) {
     if (const auto problem = o.cutout.problem(); !problem.empty()) {
       std::cerr << "ugvwatch train-laser: " << problem << "\n";
@@ -518,6 +531,12 @@ Runner add_train_laser(CLI::App& app) {
   sub->add_option("--real-folds", o->real_folds,
                   "with --real-dir: choose the recipe and threshold by nested folds over this many time blocks")
       ->check(CLI::Range(3, 20));
+  sub->add_option("--hold-out-block", o->hold_out_block,
+                  "with --real-dir: train without this time block of every real recording (0-based), for ugvwatch "
+                  "eval --held-out");
+  sub->add_option("--real-blocks", o->real_blocks, "with --hold-out-block: time blocks the recordings are cut into")
+      ->check(CLI::Range(2, 100))
+      ->capture_default_str();
   sub->add_option("--recipes", o->recipes, "with --real-folds: SIM_PER_REAL:ROUNDS:SPLITS candidates")
       ->delimiter(',')
       ->capture_default_str();

@@ -14,6 +14,7 @@ ugvwatch_add_module(ugvwatch_evaluation
     real_corpus.cpp
     real_folds.cpp
     real_folds_report.cpp
+    held_out_comparison.cpp
     labels.cpp
     metrics.cpp
     table.cpp

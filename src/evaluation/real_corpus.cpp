@@ -89,6 +89,7 @@ RealCorpusRecording segment_recording(const RealScanFile& file, bool people, con
       if (o.observe) o.observe(out.name, scan.block, real.scan, c, sample);
       scan.clusters.push_back(sample);
     }
+    if (o.keep_scans) scan.scan = real.scan;
     out.scans.push_back(std::move(scan));
   }
   return out;
@@ -181,6 +182,8 @@ void ScanLevelScores::append(const ScanLevelScores& other) {
   leg_best.insert(leg_best.end(), other.leg_best.begin(), other.leg_best.end());
   empty_p.insert(empty_p.end(), other.empty_p.begin(), other.empty_p.end());
   arc_negative_p.insert(arc_negative_p.end(), other.arc_negative_p.begin(), other.arc_negative_p.end());
+  labelled_p.insert(labelled_p.end(), other.labelled_p.begin(), other.labelled_p.end());
+  labels.insert(labels.end(), other.labels.begin(), other.labels.end());
   empty_scans += other.empty_scans;
   people_scans += other.people_scans;
 }
@@ -240,18 +243,23 @@ std::vector<DetPoint> ScanLevelScores::det() const {
   return out;
 }
 
-ScanLevelScores score_corpus(const RealCorpus& corpus, const BlockFilter& blocks, const laser::Model& model) {
+namespace {
+
+// The scan-level measures of the scans taken, with `probabilities(scan, p)` giving P of each of a
+// scan's clusters in their order.
+template <typename Probabilities>
+ScanLevelScores score_scans(const RealCorpus& corpus, const BlockFilter& blocks, Probabilities&& probabilities) {
   ScanLevelScores out;
-  const auto set = model.feature_set();
-  std::vector<double> features(laser::feature_count(set));
   std::vector<double> p;
   for (const auto& rec : corpus.recordings) {
     for (const auto& scan : rec.scans) {
       if (!blocks.takes(scan.block)) continue;
       p.clear();
-      for (const auto& c : scan.clusters) {
-        laser::expand_features(c.basis, c.distance_m, set, model.used_features(), features);
-        p.push_back(model.probability(features));
+      probabilities(scan, p);
+      for (std::size_t i = 0; i < scan.clusters.size(); ++i) {
+        if (scan.clusters[i].label == 0) continue;
+        out.labelled_p.push_back(p[i]);
+        out.labels.push_back(scan.clusters[i].label);
       }
       if (!rec.people) {
         ++out.empty_scans;
@@ -270,6 +278,38 @@ ScanLevelScores score_corpus(const RealCorpus& corpus, const BlockFilter& blocks
     }
   }
   return out;
+}
+
+}  // namespace
+
+ScanLevelScores score_corpus(const RealCorpus& corpus, const BlockFilter& blocks, const laser::Model& model) {
+  const auto set = model.feature_set();
+  std::vector<double> features(laser::feature_count(set));
+  return score_scans(corpus, blocks, [&](const RealCorpusScan& scan, std::vector<double>& p) {
+    for (const auto& c : scan.clusters) {
+      laser::expand_features(c.basis, c.distance_m, set, model.used_features(), features);
+      p.push_back(model.probability(features));
+    }
+  });
+}
+
+ScanLevelScores score_corpus(const RealCorpus& corpus, const BlockFilter& blocks, laser::LaserDetector& detector) {
+  std::vector<laser::LaserDetection> detections;
+  return score_scans(corpus, blocks, [&](const RealCorpusScan& scan, std::vector<double>& p) {
+    if (scan.scan.ranges_mm.empty() && !scan.clusters.empty())
+      throw std::invalid_argument("score_corpus: the corpus was loaded without its scans (keep_scans)");
+    detector.detect(scan.scan, detections);
+    // The same segmentation gives the same clusters in the same order; anything else is a mistake
+    // of the caller that would pair legs with the wrong probabilities.
+    bool same = detections.size() == scan.clusters.size();
+    for (std::size_t i = 0; same && i < detections.size(); ++i)
+      same = laser::distance(detections[i].cluster.centroid, scan.clusters[i].centroid) < 1e-9;
+    if (!same)
+      throw std::invalid_argument(fmt::format(
+          "score_corpus: the detector found {} clusters where the corpus has {}: segment both alike",
+          detections.size(), scan.clusters.size()));
+    for (const auto& d : detections) p.push_back(d.probability);
+  });
 }
 
 }  // namespace ugvwatch::evaluation

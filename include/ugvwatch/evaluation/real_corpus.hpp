@@ -24,6 +24,7 @@
 #include "ugvwatch/evaluation/progress.hpp"
 #include "ugvwatch/evaluation/static_clutter.hpp"
 #include "ugvwatch/laser/features.hpp"
+#include "ugvwatch/laser/laser_detector.hpp"
 #include "ugvwatch/laser/model.hpp"
 #include "ugvwatch/laser/segmentation.hpp"
 
@@ -46,6 +47,7 @@ struct RealCorpusScan {
   double t_s = 0.0;
   std::vector<RealClusterSample> clusters;
   std::vector<laser::Point2> legs;  // labelled legs (recordings with people)
+  Scan scan;                        // the readings, with RealCorpusOptions::keep_scans only
 };
 
 struct RealCorpusRecording {
@@ -66,6 +68,9 @@ struct RealCorpusOptions {
   LabelRegion arc = people_only_arc();
   double match_radius_m = kDefaultMatchRadiusM;
   StaticClutterParams statics;
+  // Keep every scan's readings (RealCorpusScan::scan), for classifiers that score a scan as a whole
+  // (the cutout networks, ensembles) rather than the clusters' features.
+  bool keep_scans = false;
 };
 
 struct RealCorpus {
@@ -108,6 +113,9 @@ struct ScanLevelScores {
   std::size_t empty_scans = 0;
   std::vector<double> arc_negative_p;  // non-person clusters in the arc of the people recordings
   std::size_t people_scans = 0;
+  // Every labelled cluster (people: +1, not people: -1), for the calibration of P_laser.
+  std::vector<double> labelled_p;
+  std::vector<int> labels;
 
   void append(const ScanLevelScores& other);
   [[nodiscard]] std::size_t legs_found(double threshold) const;    // legs with a cluster at p >= threshold
@@ -123,5 +131,10 @@ struct ScanLevelScores {
 
 [[nodiscard]] ScanLevelScores score_corpus(const RealCorpus& corpus, const BlockFilter& blocks,
                                            const laser::Model& model);
+// The same with any classifier, run on the scans as the daemon runs it: needs a corpus loaded with
+// keep_scans and a detector with the corpus' segmentation. Throws std::invalid_argument otherwise
+// (scans not kept, or the detector's clusters are not the corpus').
+[[nodiscard]] ScanLevelScores score_corpus(const RealCorpus& corpus, const BlockFilter& blocks,
+                                           laser::LaserDetector& detector);
 
 }  // namespace ugvwatch::evaluation
