@@ -55,7 +55,7 @@ struct Options {
   // Classifiers side by side on held-out real blocks: NAME=DIR, DIR holding block-K.* and all.*.
   std::vector<std::string> held_out;
   std::size_t held_out_blocks = 4;
-  std::vector<std::string> held_out_scenarios{"gym_static", "gym_moving", "outdoor_moving", "cluttered_room"};
+  std::vector<std::string> held_out_scenarios{"gym_static", "gym_moving", "outdoor_moving"};
   std::size_t held_out_sim_scans = 300;
   std::size_t held_out_sim_stride = 10;
 };

@@ -125,6 +125,7 @@ std::string at_point(const HeldOutOperatingPoint& p) {
 }
 
 std::string sim_cell(const ScanLevelScores& s, const std::vector<double>& targets) {
+  if (s.leg_best.empty()) return "no people in view";
   std::string out;
   for (std::size_t i = 0; i < targets.size(); ++i)
     out += fmt::format("{}{:.3f}", i == 0 ? "" : " / ", s.found(s.threshold_for_false_rate(targets[i])));

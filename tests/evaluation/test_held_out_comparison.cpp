@@ -134,6 +134,7 @@ TEST_CASE("held-out comparison: boosting and the cutout network on the real reco
   plan.classifiers.push_back(ev::find_held_out_classifier("boosted", dir.path() / "boosted", 4));
   plan.classifiers.push_back(ev::find_held_out_classifier("net", dir.path() / "net", 4));
   plan.simulated.push_back({"gym_static", 101, 20, 10, {}});
+  plan.simulated.push_back({"cluttered_room", 101, 5, 10, {}});  // furniture, nobody in it
   plan.timing_repeats = 10;
   const auto results = ev::compare_held_out(plan);
   REQUIRE(results.size() == 2);
@@ -173,9 +174,11 @@ TEST_CASE("held-out comparison: boosting and the cutout network on the real reco
   }
   // Only the network has a model for all blocks: it alone is scored on the simulated scene.
   CHECK(boosted.simulated.empty());
-  REQUIRE(results[1].simulated.size() == 1);
+  REQUIRE(results[1].simulated.size() == 2);
   CHECK(results[1].simulated[0].empty_scans == 20);
   CHECK(!results[1].simulated[0].leg_best.empty());
+  CHECK(results[1].simulated[1].leg_best.empty());
+  CHECK(results[1].simulated[1].empty_p.size() > 20);
 
   ev::Report report;
   const TempDir out;
@@ -183,6 +186,7 @@ TEST_CASE("held-out comparison: boosting and the cutout network on the real reco
   const auto markdown = report.markdown();
   CHECK_THAT(markdown, Catch::Contains("| boosted | boosted |"));
   CHECK_THAT(markdown, Catch::Contains("| net | cnn-cluster |"));
+  CHECK_THAT(markdown, Catch::Contains("no people in view"));
   CHECK(fs::file_size(out.path() / "det_held_out.png") > 1000);
   CHECK(fs::file_size(out.path() / "reliability_held_out.png") > 1000);
 
