@@ -14,9 +14,9 @@
 #include "ugvwatch/evaluation/real_scans.hpp"
 #include "ugvwatch/evaluation/training_scenes.hpp"
 #include "ugvwatch/laser/model_io.hpp"
+#include "ugvwatch/sim/scene_camera.hpp"
 #include "ugvwatch/tracking/tracker_params.hpp"
 #include "ugvwatch/tracking/tracking_evaluation.hpp"
-#include "ugvwatch/sim/scene_camera.hpp"
 #include "ugvwatch/vision/svm_model.hpp"
 #include "ugvwatch/wiring/laser_options.hpp"
 #include "ugvwatch/wiring/tracking_options.hpp"
@@ -125,7 +125,8 @@ void progress(std::string_view line) {
 int add_held_out(const Options& o, const config::Config& config, ev::Report& report) {
   const auto real_dir = ev::real_laser_dir(o.real_dir);
   if (!real_dir) {
-    std::cerr << "ugvwatch eval: --held-out needs the real recordings (--real-dir or UGVWATCH_REAL_LASER_DIR)\n";
+    std::cerr
+        << "ugvwatch eval: --held-out needs the real recordings (--real-dir or UGVWATCH_REAL_LASER_DIR)\n";
     return 1;
   }
   ev::HeldOutComparisonPlan plan;
@@ -137,7 +138,8 @@ int add_held_out(const Options& o, const config::Config& config, ev::Report& rep
         std::cerr << "ugvwatch eval: --held-out: '" << arg << "' is not NAME=DIR\n";
         return 2;
       }
-      plan.classifiers.push_back(ev::find_held_out_classifier(arg.substr(0, eq), arg.substr(eq + 1), o.held_out_blocks));
+      plan.classifiers.push_back(
+          ev::find_held_out_classifier(arg.substr(0, eq), arg.substr(eq + 1), o.held_out_blocks));
     }
   } catch (const std::exception& e) {
     std::cerr << "ugvwatch eval: " << e.what() << "\n";
@@ -288,10 +290,11 @@ Runner add_eval(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--skip-fusion", o->skip_fusion, "leave out the fusion tables and the camera calibration");
   sub->add_flag("--skip-tracking", o->skip_tracking, "leave out the tracking evaluation (CLEAR-MOT)");
-  sub->add_option("--held-out", o->held_out,
-                  "NAME=DIR: a laser classifier side by side with the others on held-out real time blocks; DIR "
-                  "holds block-K.* (a model of any kind trained without block K) for every block, and all.* (trained "
-                  "on all of them) for the simulated scenes; repeat for each classifier (tools/held-out-models)");
+  sub->add_option(
+      "--held-out", o->held_out,
+      "NAME=DIR: a laser classifier side by side with the others on held-out real time blocks; DIR "
+      "holds block-K.* (a model of any kind trained without block K) for every block, and all.* (trained "
+      "on all of them) for the simulated scenes; repeat for each classifier (tools/held-out-models)");
   sub->add_option("--held-out-blocks", o->held_out_blocks, "time blocks the real recordings are cut into")
       ->check(CLI::Range(2, 100))
       ->capture_default_str();
@@ -299,7 +302,8 @@ Runner add_eval(CLI::App& app) {
                   "simulated scenes the all.* models are scored on, comma-separated")
       ->delimiter(',')
       ->capture_default_str();
-  sub->add_option("--held-out-sim-scans", o->held_out_sim_scans, "scans per simulated scene of the side by side")
+  sub->add_option("--held-out-sim-scans", o->held_out_sim_scans,
+                  "scans per simulated scene of the side by side")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   sub->add_option("--held-out-sim-stride", o->held_out_sim_stride, "every Nth scan of those scenes")

@@ -92,7 +92,8 @@ std::string command_line(const Options& o) {
     out << " --real-folds " << o.real_folds << " --recipes " << joined(o.recipes) << " --target-false-per-scan "
         << o.target_false_per_scan;
   }
-  if (o.hold_out_block) out << " --hold-out-block " << *o.hold_out_block << " --real-blocks " << o.real_blocks;
+  if (o.hold_out_block)
+    out << " --hold-out-block " << *o.hold_out_block << " --real-blocks " << o.real_blocks;
   for (const auto& d : o.site_negatives) out << " --site-negatives " << std::filesystem::path(d).filename().string();
   if (!o.labels.empty()) out << " --labels " << o.labels;
   if (!o.recording.empty()) out << " --recording " << o.recording;
@@ -396,9 +397,12 @@ int run(const Options& o) {
   plan.seed = o.seed;
   plan.compare_feature_sets = !o.no_compare;
   plan.boosting.splits_per_learner = o.splits;
-  if (o.hold_out_block && (o.real_dir.empty() || o.real_folds > 0 || o.export_cutouts || *o.hold_out_block >= o.real_blocks)) {
-    std::cerr << "ugvwatch train-laser: --hold-out-block K needs --real-dir, K below --real-blocks (" << o.real_blocks
-              << "), no --real-folds (the nested folds hold out every block in turn) and no --export-cutouts (its windows carry their blocks: tools/train-laser-cnn --hold-out-block)\n";
+  if (o.hold_out_block &&
+      (o.real_dir.empty() || o.real_folds > 0 || o.export_cutouts || *o.hold_out_block >= o.real_blocks)) {
+    std::cerr << "ugvwatch train-laser: --hold-out-block K needs --real-dir, K below --real-blocks ("
+              << o.real_blocks
+              << "), no --real-folds (the nested folds hold out every block in turn) and no --export-cutouts "
+                 "(its windows carry their blocks: tools/train-laser-cnn --hold-out-block)\n";
     return 2;
   }
   if (o.export_cutouts) {
@@ -531,10 +535,12 @@ Runner add_train_laser(CLI::App& app) {
   sub->add_option("--real-folds", o->real_folds,
                   "with --real-dir: choose the recipe and threshold by nested folds over this many time blocks")
       ->check(CLI::Range(3, 20));
-  sub->add_option("--hold-out-block", o->hold_out_block,
-                  "with --real-dir: train without this time block of every real recording (0-based), for ugvwatch "
-                  "eval --held-out");
-  sub->add_option("--real-blocks", o->real_blocks, "with --hold-out-block: time blocks the recordings are cut into")
+  sub->add_option(
+      "--hold-out-block", o->hold_out_block,
+      "with --real-dir: train without this time block of every real recording (0-based), for ugvwatch "
+      "eval --held-out");
+  sub->add_option("--real-blocks", o->real_blocks,
+                  "with --hold-out-block: time blocks the recordings are cut into")
       ->check(CLI::Range(2, 100))
       ->capture_default_str();
   sub->add_option("--recipes", o->recipes, "with --real-folds: SIM_PER_REAL:ROUNDS:SPLITS candidates")

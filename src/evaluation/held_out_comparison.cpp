@@ -10,6 +10,7 @@
 
 #include "ugvwatch/evaluation/metrics.hpp"
 #include "ugvwatch/evaluation/plot.hpp"
+#include "ugvwatch/evaluation/real_folds_report.hpp"
 #include "ugvwatch/laser/laser_detector.hpp"
 
 namespace ugvwatch::evaluation {
@@ -321,13 +322,7 @@ void add_held_out_comparison(Report& report, const std::filesystem::path& out_di
     report.table(per_block);
   }
 
-  DetPlot det;
-  det.title = "Held-out real time blocks, every classifier";
-  det.x_label = "false humans per empty-room scan";
-  det.min_fpr = 1e-3;
-  det.max_fpr = 10.0;
-  det.min_miss = 1e-2;
-  det.max_miss = 1.0;
+  DetPlot det = false_humans_det_plot("Held-out real time blocks, every classifier");
   for (const auto& r : results) det.series.push_back({r.name, r.pooled().det()});
   write_det_plot(out_dir / "det_held_out.png", det);
   report.image("det_held_out.png", det.title);

@@ -248,7 +248,8 @@ namespace {
 // The scan-level measures of the scans taken, with `probabilities(scan, p)` giving P of each of a
 // scan's clusters in their order.
 template <typename Probabilities>
-ScanLevelScores score_scans(const RealCorpus& corpus, const BlockFilter& blocks, Probabilities&& probabilities) {
+ScanLevelScores score_scans(const RealCorpus& corpus, const BlockFilter& blocks,
+                            Probabilities&& probabilities) {
   ScanLevelScores out;
   std::vector<double> p;
   for (const auto& rec : corpus.recordings) {
@@ -293,7 +294,8 @@ ScanLevelScores score_corpus(const RealCorpus& corpus, const BlockFilter& blocks
   });
 }
 
-ScanLevelScores score_corpus(const RealCorpus& corpus, const BlockFilter& blocks, laser::LaserDetector& detector) {
+ScanLevelScores score_corpus(const RealCorpus& corpus, const BlockFilter& blocks,
+                             laser::LaserDetector& detector) {
   std::vector<laser::LaserDetection> detections;
   return score_scans(corpus, blocks, [&](const RealCorpusScan& scan, std::vector<double>& p) {
     if (scan.scan.ranges_mm.empty() && !scan.clusters.empty())

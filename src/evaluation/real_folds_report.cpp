@@ -85,14 +85,19 @@ Table real_recipes_table(const RealFoldsResult& result, double target) {
   return t;
 }
 
-void write_real_det_plot(const std::filesystem::path& path, const RealFoldsResult& result) {
+DetPlot false_humans_det_plot(std::string title) {
   DetPlot plot;
-  plot.title = "Real recordings, held-out time blocks";
+  plot.title = std::move(title);
   plot.x_label = "false humans per empty-room scan";
   plot.min_fpr = 1e-3;
   plot.max_fpr = 10.0;
   plot.min_miss = 1e-2;
   plot.max_miss = 1.0;
+  return plot;
+}
+
+void write_real_det_plot(const std::filesystem::path& path, const RealFoldsResult& result) {
+  DetPlot plot = false_humans_det_plot("Real recordings, held-out time blocks");
   plot.series.push_back({"recipes chosen on inner folds", result.pooled().det()});
   plot.series.push_back({"paper recipe (" + paper_recipe().name() + ")", result.pooled_paper().det()});
   write_det_plot(path, plot);

@@ -3,8 +3,10 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <vector>
 
+#include "ugvwatch/evaluation/plot.hpp"
 #include "ugvwatch/evaluation/real_folds.hpp"
 #include "ugvwatch/evaluation/table.hpp"
 
@@ -15,6 +17,9 @@ namespace ugvwatch::evaluation {
 [[nodiscard]] Table real_folds_table(const RealFoldsResult& result, double target_false_per_scan);
 // Every recipe on the inner folds over all blocks (the choice of the shipped model).
 [[nodiscard]] Table real_recipes_table(const RealFoldsResult& result, double target_false_per_scan);
+// Empty axes for miss rate against false humans per empty-room scan (log-log, 1e-3 .. 10 by 1e-2 .. 1),
+// the DET of every held-out comparison of real blocks.
+[[nodiscard]] DetPlot false_humans_det_plot(std::string title);
 // Miss rate against false humans per scan, log-log, pooled over the held-out blocks.
 void write_real_det_plot(const std::filesystem::path& path, const RealFoldsResult& result);
 
