@@ -115,13 +115,16 @@ TEST_CASE(
 
   SECTION("eval --held-out names what is wrong with its argument or directory") {
     const auto out = dir.path() / "eval";
-    const auto no_name = run_cli({"eval", "--out", out.string(), "--real-dir", real.string(), "--skip-table2",
-                                  "--skip-fusion", "--skip-tracking", "--held-out", dir.path().string()});
+    // The tests run in the build tree: the laser model of eval's other parts is named.
+    const std::string model = (dir.path() / "all.txt").string();
+    const auto no_name =
+        run_cli({"eval", "--out", out.string(), "--real-dir", real.string(), "--model", model,
+                 "--skip-table2", "--skip-fusion", "--skip-tracking", "--held-out", dir.path().string()});
     CHECK(no_name.exit_code == 2);
     CHECK_THAT(no_name.err, Catch::Contains("is not NAME=DIR"));
-    const auto incomplete =
-        run_cli({"eval", "--out", out.string(), "--real-dir", real.string(), "--skip-table2", "--skip-fusion",
-                 "--skip-tracking", "--held-out", "tiny=" + dir.path().string()});
+    const auto incomplete = run_cli({"eval", "--out", out.string(), "--real-dir", real.string(), "--model",
+                                     model, "--skip-table2", "--skip-fusion", "--skip-tracking", "--held-out",
+                                     "tiny=" + dir.path().string()});
     CHECK(incomplete.exit_code == 2);
     CHECK_THAT(incomplete.err, Catch::Contains("no block-0.*"));
   }
