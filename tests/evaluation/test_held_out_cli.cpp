@@ -4,7 +4,8 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <cstdlib>
+#include <cstring>
 #include <sstream>
 
 #include "evaluation/temp_dir.hpp"
@@ -35,9 +36,13 @@ struct Run {
   std::string out, err;
 };
 
-Run run_cli(std::vector<std::string> args) {
-  args.insert(args.begin(), UGVWATCH_CLI_PATH);
-  ChildProcess p(args);
+Run run_cli(const std::vector<std::string>& args) {
+  // Copied from a std::string: inserting the literal itself draws a false stringop-overread warning
+  // from GCC 12 for some lengths of the build tree's path.
+  static const std::string cli = UGVWATCH_CLI_PATH;
+  std::vector<std::string> argv{cli};
+  argv.insert(argv.end(), args.begin(), args.end());
+  ChildProcess p(argv);
   REQUIRE(p.started());
   Run r;
   r.exit_code = p.finish(240s);
@@ -48,9 +53,10 @@ Run run_cli(std::vector<std::string> args) {
 
 // "training sim 1:1, T = 20, 2 splits on 120 simulated and 17704 real clusters" -> 17704
 long real_clusters(const std::string& err) {
-  std::smatch m;
-  if (!std::regex_search(err, m, std::regex("simulated and ([0-9]+) real clusters"))) return -1;
-  return std::stol(m[1]);
+  // A plain search: <regex> draws a false maybe-uninitialized warning from GCC 12 under the sanitizers.
+  const char* at = std::strstr(err.c_str(), "simulated and ");
+  if (at == nullptr) return -1;
+  return std::strtol(at + std::strlen("simulated and "), nullptr, 10);
 }
 
 }  // namespace
