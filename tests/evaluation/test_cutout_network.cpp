@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <fstream>
 #include <sstream>
 
@@ -130,6 +131,44 @@ TEST_CASE("A tiny cutout network trains deterministically, converges, and runs t
       CHECK(d.probability == Approx(model.info().platt.probability(d.score)));
     }
   }
+}
+
+TEST_CASE("The cutout trainer leaves out every block it is told to, and reports on each") {
+  // Simulated scans written as if they were real ones cut into four time blocks (block = scan % 4),
+  // so that the per-block counts are known here.
+  TempDir dir;
+  const auto data = dir.path() / "blocks.cut";
+  evaluation::CutoutWriter writer(data, laser::CutoutParams{}, 2, "test");
+  std::array<std::size_t, 4> records{}, positives{};
+  const std::vector<evaluation::ScenarioRun> runs{{"gym_moving", 3, 40, 4, {}}, {"cluttered_room", 4, 40, 4, {}}};
+  (void)evaluation::build_simulated_dataset(
+      runs, laser::SegmentationParams{}, {},
+      [&](const Scan& scan, const laser::Cluster& c, int label, evaluation::SampleOrigin o) {
+        const auto block = static_cast<std::uint8_t>(o.scan % 4);
+        ++records[block];
+        if (label > 0) ++positives[block];
+        writer.add(scan, c, label, {evaluation::CutoutSource::real, block, true, o.run, o.scan});
+      });
+  writer.close();
+  REQUIRE(positives[0] > 0);
+  REQUIRE(positives[2] > 0);
+
+  testing::ChildProcess trainer({UGVWATCH_SOURCE_DIR "/tools/train-laser-cnn", "--data", data.string(), "--out",
+                                 (dir.path() / "without-0-2.cnn").string(), "--epochs", "2", "--width", "8",
+                                 "--threads", "1", "--hold-out-block", "0", "--hold-out-block", "2"});
+  REQUIRE(trainer.started());
+  const int exit_code = trainer.finish(300s);
+  INFO(trainer.err());
+  REQUIRE(exit_code == 0);
+  const auto report = nlohmann::json::parse(trainer.out());
+  // Trained on blocks 1 and 3 only (the cluster form: one window per cluster).
+  CHECK(report.at("windows").get<std::size_t>() == records[1] + records[3]);
+  CHECK(report.at("positives").get<std::size_t>() == positives[1] + positives[3]);
+  const auto& held = report.at("held_out_blocks");
+  CHECK(held.size() == 2);
+  CHECK(held.at("0").at("positives").get<std::size_t>() == positives[0]);
+  CHECK(held.at("2").at("positives").get<std::size_t>() == positives[2]);
+  CHECK(report.at("held_out") == held.at("0"));
 }
 
 TEST_CASE("A wrong or corrupt cutout model file is refused with an error naming what is wrong") {
