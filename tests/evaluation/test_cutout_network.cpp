@@ -1,12 +1,10 @@
 // The cutout network end to end: windows exported by the C++ side, a tiny network trained on them
 // by tools/train-laser-cnn (PyTorch), and the daemon's inference (OpenCV dnn) on the trainer's own
 // inputs. Training runs for real, on a few simulated scans, twice, to show it is deterministic.
-#include <catch2/catch.hpp>
-
-#include <nlohmann/json.hpp>
-
 #include <array>
+#include <catch2/catch.hpp>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "evaluation/temp_dir.hpp"
@@ -140,7 +138,8 @@ TEST_CASE("The cutout trainer leaves out every block it is told to, and reports 
   const auto data = dir.path() / "blocks.cut";
   evaluation::CutoutWriter writer(data, laser::CutoutParams{}, 2, "test");
   std::array<std::size_t, 4> records{}, positives{};
-  const std::vector<evaluation::ScenarioRun> runs{{"gym_moving", 3, 40, 4, {}}, {"cluttered_room", 4, 40, 4, {}}};
+  const std::vector<evaluation::ScenarioRun> runs{{"gym_moving", 3, 40, 4, {}},
+                                                  {"cluttered_room", 4, 40, 4, {}}};
   (void)evaluation::build_simulated_dataset(
       runs, laser::SegmentationParams{}, {},
       [&](const Scan& scan, const laser::Cluster& c, int label, evaluation::SampleOrigin o) {
@@ -153,9 +152,10 @@ TEST_CASE("The cutout trainer leaves out every block it is told to, and reports 
   REQUIRE(positives[0] > 0);
   REQUIRE(positives[2] > 0);
 
-  testing::ChildProcess trainer({UGVWATCH_SOURCE_DIR "/tools/train-laser-cnn", "--data", data.string(), "--out",
-                                 (dir.path() / "without-0-2.cnn").string(), "--epochs", "2", "--width", "8",
-                                 "--threads", "1", "--hold-out-block", "0", "--hold-out-block", "2"});
+  testing::ChildProcess trainer({UGVWATCH_SOURCE_DIR "/tools/train-laser-cnn", "--data", data.string(),
+                                 "--out", (dir.path() / "without-0-2.cnn").string(), "--epochs", "2",
+                                 "--width", "8", "--threads", "1", "--hold-out-block", "0",
+                                 "--hold-out-block", "2"});
   REQUIRE(trainer.started());
   const int exit_code = trainer.finish(300s);
   INFO(trainer.err());
