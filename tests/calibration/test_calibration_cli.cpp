@@ -9,8 +9,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "support/child_process.hpp"
+#include "support/temp_dir.hpp"
 #include "synthetic_views.hpp"
-#include "test_support.hpp"
 #include "ugvwatch/calibration/calibration_toml.hpp"
 #include "ugvwatch/config/load.hpp"
 
@@ -100,18 +100,18 @@ void write_extrinsic_views(const calibration::testing::ExtrinsicScene& scene, co
 
 TEST_CASE("calibrate-camera then calibrate-extrinsic recover a known camera and mounting",
           "[calibration][cli]") {
-  calibration::testing::TempDir dir;
+  ugvwatch::testing::TempDir dir;
   const auto scene = calibration::testing::extrinsic_scene();
   REQUIRE(scene.poses.size() >= 8);
 
   // Intrinsics from a 9x6 board of 3 cm squares, through a glob; one image without a board.
-  write_camera_images(scene.camera, Checkerboard{{9, 6}, 0.03}, dir.path / "camera");
-  REQUIRE(cv::imwrite((dir.path / "camera" / "cam-99-empty.png").string(),
+  write_camera_images(scene.camera, Checkerboard{{9, 6}, 0.03}, dir.path() / "camera");
+  REQUIRE(cv::imwrite((dir.path() / "camera" / "cam-99-empty.png").string(),
                       cv::Mat(480, 752, CV_8U, cv::Scalar(90))));
-  const auto camera_toml = dir.path / "camera.toml";
+  const auto camera_toml = dir.path() / "camera.toml";
   const auto camera_run =
-      run_cli({"calibrate-camera", "--images", (dir.path / "camera" / "cam-*.png").string(), "--board", "9x6",
-               "--square", "0.03", "--out", camera_toml.string()});
+      run_cli({"calibrate-camera", "--images", (dir.path() / "camera" / "cam-*.png").string(), "--board",
+               "9x6", "--square", "0.03", "--out", camera_toml.string()});
   INFO(camera_run.out << camera_run.err);
   REQUIRE(camera_run.code == 0);
   CHECK_THAT(camera_run.out, Catch::Contains("RMS reprojection error") && Catch::Contains("not found: ") &&
@@ -126,17 +126,17 @@ TEST_CASE("calibrate-camera then calibrate-extrinsic recover a known camera and 
   CHECK(std::abs(c.cy - scene.camera.intrinsics.cy) < 0.005 * 480);
 
   // Extrinsics with those intrinsics (the configuration written above), images and scans.
-  write_extrinsic_views(scene, dir.path, scene.poses.size());
-  const auto extrinsic_toml = dir.path / "extrinsic.toml";
-  const auto extrinsic_run = run_cli({"calibrate-extrinsic", "--views", (dir.path / "views.json").string(),
+  write_extrinsic_views(scene, dir.path(), scene.poses.size());
+  const auto extrinsic_toml = dir.path() / "extrinsic.toml";
+  const auto extrinsic_run = run_cli({"calibrate-extrinsic", "--views", (dir.path() / "views.json").string(),
                                       "--config", camera_toml.string(), "--out", extrinsic_toml.string(),
-                                      "--overlay", (dir.path / "overlay").string()});
+                                      "--overlay", (dir.path() / "overlay").string()});
   INFO(extrinsic_run.out << extrinsic_run.err);
   REQUIRE(extrinsic_run.code == 0);
   CHECK_THAT(extrinsic_run.out, Catch::Contains("RMS point-to-plane distance") &&
                                     Catch::Contains("view-0.png") &&
                                     Catch::Contains("camera centre in the laser frame"));
-  CHECK(fs::exists(dir.path / "overlay" / "view-0-laser.png"));
+  CHECK(fs::exists(dir.path() / "overlay" / "view-0-laser.png"));
 
   const auto loaded = config::load_config(extrinsic_toml);
   INFO(loaded.error_text());
@@ -156,38 +156,38 @@ TEST_CASE("calibrate-camera then calibrate-extrinsic recover a known camera and 
 
 TEST_CASE("calibrate-camera: bad arguments exit 2, bad input exits 1, naming the problem",
           "[calibration][cli]") {
-  calibration::testing::TempDir dir;
-  const auto out = (dir.path / "out.toml").string();
-  auto bad_board = run_cli({"calibrate-camera", "--images", dir.path.string(), "--board", "9by6", "--square",
-                            "0.03", "--out", out});
+  ugvwatch::testing::TempDir dir;
+  const auto out = (dir.path() / "out.toml").string();
+  auto bad_board = run_cli({"calibrate-camera", "--images", dir.path().string(), "--board", "9by6",
+                            "--square", "0.03", "--out", out});
   CHECK(bad_board.code == 2);
   CHECK_THAT(bad_board.err, Catch::Contains("--board") && Catch::Contains("9by6"));
   auto no_square =
-      run_cli({"calibrate-camera", "--images", dir.path.string(), "--board", "9x6", "--out", out});
+      run_cli({"calibrate-camera", "--images", dir.path().string(), "--board", "9x6", "--out", out});
   CHECK(no_square.code == 2);
   CHECK_THAT(no_square.err, Catch::Contains("--square"));
-  auto empty = run_cli({"calibrate-camera", "--images", dir.path.string(), "--board", "9x6", "--square",
+  auto empty = run_cli({"calibrate-camera", "--images", dir.path().string(), "--board", "9x6", "--square",
                         "0.03", "--out", out});
   CHECK(empty.code == 1);
-  CHECK_THAT(empty.err, Catch::Contains(dir.path.string()) && Catch::Contains("no image file"));
+  CHECK_THAT(empty.err, Catch::Contains(dir.path().string()) && Catch::Contains("no image file"));
   CHECK_FALSE(fs::exists(out));
 }
 
 TEST_CASE("calibrate-extrinsic refuses parallel boards with a clear error", "[calibration][cli]") {
-  calibration::testing::TempDir dir;
+  ugvwatch::testing::TempDir dir;
   // Three boards facing the camera squarely, at 2, 2.5 and 3 m: all normals parallel.
-  std::ofstream(dir.path / "views.json") << R"({"views": [
+  std::ofstream(dir.path() / "views.json") << R"({"views": [
     {"plane": {"normal": [0, 0, 1], "distance": 2.0}, "laser_points": [[2.0, -0.2], [2.0, 0.0], [2.0, 0.2]]},
     {"plane": {"normal": [0, 0, 1], "distance": 2.5}, "laser_points": [[2.5, -0.2], [2.5, 0.0], [2.5, 0.2]]},
     {"plane": {"normal": [0, 0, 1], "distance": 3.0}, "laser_points": [[3.0, -0.2], [3.0, 0.0], [3.0, 0.2]]}]})";
-  const auto out = dir.path / "extrinsic.toml";
-  const auto run =
-      run_cli({"calibrate-extrinsic", "--views", (dir.path / "views.json").string(), "--out", out.string()});
+  const auto out = dir.path() / "extrinsic.toml";
+  const auto run = run_cli(
+      {"calibrate-extrinsic", "--views", (dir.path() / "views.json").string(), "--out", out.string()});
   CHECK(run.code == 1);
   CHECK_THAT(run.err, Catch::Contains("parallel or coplanar"));
   CHECK_FALSE(fs::exists(out));
 
-  const auto bad_config = run_cli({"calibrate-extrinsic", "--views", (dir.path / "views.json").string(),
+  const auto bad_config = run_cli({"calibrate-extrinsic", "--views", (dir.path() / "views.json").string(),
                                    "--set", "calibration.fx=-1", "--out", out.string()});
   CHECK(bad_config.code == 2);
   CHECK_THAT(bad_config.err, Catch::Contains("calibration.fx"));

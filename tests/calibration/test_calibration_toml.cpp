@@ -3,7 +3,7 @@
 #include <catch2/catch.hpp>
 #include <fstream>
 
-#include "test_support.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/calibration/calibration_toml.hpp"
 #include "ugvwatch/config/load.hpp"
 
@@ -24,8 +24,8 @@ TEST_CASE("an intrinsics fragment loads as the [calibration] it describes", "[ca
   const Intrinsics in{662.123456789, 657.5, 380.25, 236.75, -0.2401, 0.0712, 0.00071, -0.00042, 0.0105};
   const auto text = intrinsics_toml(in, "from a test\nsecond line");
   CHECK(text.starts_with("# from a test\n# second line\n[calibration]\n"));
-  testing::TempDir dir;
-  const auto path = dir.path / "camera.toml";
+  ugvwatch::testing::TempDir dir;
+  const auto path = dir.path() / "camera.toml";
   std::ofstream(path) << text;
   const auto loaded = config::load_config(path);
   INFO(loaded.error_text());

@@ -5,8 +5,8 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "support/temp_dir.hpp"
 #include "synthetic_views.hpp"
-#include "test_support.hpp"
 #include "ugvwatch/calibration/camera_calibration.hpp"
 #include "ugvwatch/calibration/error.hpp"
 
@@ -35,10 +35,10 @@ std::vector<fs::path> write_board_images(const fs::path& dir) {
 }  // namespace
 
 TEST_CASE("calibrate_camera recovers the intrinsics of rendered board images", "[calibration]") {
-  testing::TempDir dir;
-  auto images = write_board_images(dir.path);
+  ugvwatch::testing::TempDir dir;
+  auto images = write_board_images(dir.path());
   REQUIRE(images.size() >= 10);  // the pose set covers the image from two distances
-  const auto blank = dir.path / "no-board.png";
+  const auto blank = dir.path() / "no-board.png";
   REQUIRE(cv::imwrite(blank.string(), cv::Mat(480, 752, CV_8U, cv::Scalar(128))));
   images.insert(images.begin() + 3, blank);
 
@@ -95,8 +95,8 @@ TEST_CASE("calibrate_camera recovers the intrinsics of rendered board images", "
 }
 
 TEST_CASE("calibrate_camera with k3 fixed leaves it zero", "[calibration]") {
-  testing::TempDir dir;
-  const auto images = write_board_images(dir.path);
+  ugvwatch::testing::TempDir dir;
+  const auto images = write_board_images(dir.path());
   CameraCalibrationOptions options;
   options.fix_k3 = true;
   const auto result = calibrate_camera(images, board, options);
@@ -105,19 +105,19 @@ TEST_CASE("calibrate_camera with k3 fixed leaves it zero", "[calibration]") {
 }
 
 TEST_CASE("calibrate_camera errors name the file", "[calibration]") {
-  testing::TempDir dir;
-  const auto images = write_board_images(dir.path);
+  ugvwatch::testing::TempDir dir;
+  const auto images = write_board_images(dir.path());
 
   CHECK_THROWS_WITH(calibrate_camera({}, board), Catch::Contains("no images"));
 
-  const auto small = dir.path / "small.png";
+  const auto small = dir.path() / "small.png";
   REQUIRE(cv::imwrite(small.string(), cv::Mat(240, 376, CV_8U, cv::Scalar(128))));
   std::vector<fs::path> mixed(images.begin(), images.begin() + 2);
   mixed.push_back(small);
   CHECK_THROWS_WITH(calibrate_camera(mixed, board),
                     Catch::Contains("small.png") && Catch::Contains("376x240") && Catch::Contains("752x480"));
 
-  const auto broken = dir.path / "broken.png";
+  const auto broken = dir.path() / "broken.png";
   { std::ofstream(broken) << "not a png"; }
   CHECK_THROWS_WITH(calibrate_camera(std::vector<fs::path>{broken}, board),
                     Catch::Contains("broken.png") && Catch::Contains("cannot be read"));
@@ -125,7 +125,7 @@ TEST_CASE("calibrate_camera errors name the file", "[calibration]") {
   // Two boards and two blank images: too few, and the blank ones are named.
   std::vector<fs::path> few(images.begin(), images.begin() + 2);
   for (const char* name : {"blank-a.png", "blank-b.png"}) {
-    const auto path = dir.path / name;
+    const auto path = dir.path() / name;
     REQUIRE(cv::imwrite(path.string(), cv::Mat(480, 752, CV_8U, cv::Scalar(200))));
     few.push_back(path);
   }

@@ -4,8 +4,8 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "support/temp_dir.hpp"
 #include "synthetic_views.hpp"
-#include "test_support.hpp"
 #include "ugvwatch/calibration/checkerboard.hpp"
 #include "ugvwatch/calibration/error.hpp"
 #include "ugvwatch/calibration/image_list.hpp"
@@ -64,34 +64,35 @@ TEST_CASE("corners found on a rendered board match their true projection", "[cal
 }
 
 TEST_CASE("image arguments: files, directories and globs, each file once", "[calibration]") {
-  testing::TempDir dir;
+  ugvwatch::testing::TempDir dir;
   const cv::Mat pixel(2, 2, CV_8U, cv::Scalar(0));
-  fs::create_directories(dir.path / "set");
-  for (const char* name : {"b.png", "a.png", "c.JPG"}) cv::imwrite((dir.path / "set" / name).string(), pixel);
-  std::ofstream(dir.path / "set" / "notes.txt") << "not an image";
+  fs::create_directories(dir.path() / "set");
+  for (const char* name : {"b.png", "a.png", "c.JPG"})
+    cv::imwrite((dir.path() / "set" / name).string(), pixel);
+  std::ofstream(dir.path() / "set" / "notes.txt") << "not an image";
 
-  const std::vector<std::string> from_dir{(dir.path / "set").string()};
+  const std::vector<std::string> from_dir{(dir.path() / "set").string()};
   const auto images = expand_image_arguments(from_dir);
   REQUIRE(images.size() == 3);
   CHECK(images[0].filename() == "a.png");
   CHECK(images[1].filename() == "b.png");
   CHECK(images[2].filename() == "c.JPG");
 
-  const std::vector<std::string> mixed{(dir.path / "set" / "b.png").string(),
-                                       (dir.path / "set" / "*.png").string()};
+  const std::vector<std::string> mixed{(dir.path() / "set" / "b.png").string(),
+                                       (dir.path() / "set" / "*.png").string()};
   const auto globbed = expand_image_arguments(mixed);
   REQUIRE(globbed.size() == 2);
   CHECK(globbed[0].filename() == "b.png");
   CHECK(globbed[1].filename() == "a.png");
 
-  const std::vector<std::string> missing{(dir.path / "nothing.png").string()};
+  const std::vector<std::string> missing{(dir.path() / "nothing.png").string()};
   CHECK_THROWS_WITH(expand_image_arguments(missing),
                     Catch::Contains("nothing.png") && Catch::Contains("no such file"));
-  const std::vector<std::string> no_match{(dir.path / "set" / "*.bmp").string()};
+  const std::vector<std::string> no_match{(dir.path() / "set" / "*.bmp").string()};
   CHECK_THROWS_WITH(expand_image_arguments(no_match),
                     Catch::Contains("*.bmp") && Catch::Contains("matches no image"));
-  fs::create_directories(dir.path / "empty");
-  const std::vector<std::string> empty{(dir.path / "empty").string()};
+  fs::create_directories(dir.path() / "empty");
+  const std::vector<std::string> empty{(dir.path() / "empty").string()};
   CHECK_THROWS_WITH(expand_image_arguments(empty),
                     Catch::Contains("empty") && Catch::Contains("no image file"));
 }

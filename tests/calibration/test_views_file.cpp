@@ -6,8 +6,8 @@
 #include <numbers>
 #include <opencv2/imgcodecs.hpp>
 
+#include "support/temp_dir.hpp"
 #include "synthetic_views.hpp"
-#include "test_support.hpp"
 #include "ugvwatch/calibration/error.hpp"
 #include "ugvwatch/calibration/views_file.hpp"
 
@@ -56,20 +56,20 @@ TEST_CASE("select_points keeps the valid readings inside the bearing and range w
 
 TEST_CASE("a views file with points, a plane, and a scip-dump scan resolves to plane views",
           "[calibration]") {
-  testing::TempDir dir;
+  ugvwatch::testing::TempDir dir;
   std::vector<std::uint32_t> ranges(1081, 6000);
   for (std::size_t step = 530; step <= 550; ++step) ranges[step] = 2000;
-  write(dir.path / "scan.jsonl", scip_dump_line(ranges) + "\n" + scip_dump_line(ranges));
-  write(dir.path / "views.json", R"({
+  write(dir.path() / "scan.jsonl", scip_dump_line(ranges) + "\n" + scip_dump_line(ranges));
+  write(dir.path() / "views.json", R"({
     "views": [
       {"name": "by hand", "plane": {"normal": [0, 0, 2], "distance": 4}, "laser_points": [[2.0, 0.1], [2.0, -0.1]]},
       {"plane": {"normal": [0.1, 0, -1], "distance": -2}, "scip_dump": "scan.jsonl",
        "select": {"bearing_deg": [-5, 5], "range_m": [1, 3]}}
     ]
   })");
-  const auto file = read_views_file(dir.path / "views.json");
+  const auto file = read_views_file(dir.path() / "views.json");
   REQUIRE(file.views.size() == 2);
-  CHECK(file.views[1].scip_dump == dir.path / "scan.jsonl");  // relative to the views file
+  CHECK(file.views[1].scip_dump == dir.path() / "scan.jsonl");  // relative to the views file
   const auto views = resolve_views(file, Intrinsics{});
   REQUIRE(views.size() == 2);
   CHECK(views[0].view.name == "by hand");
@@ -86,17 +86,17 @@ TEST_CASE("a views file with points, a plane, and a scip-dump scan resolves to p
 }
 
 TEST_CASE("a view's image gives its plane through the board pose", "[calibration]") {
-  const auto scene = testing::extrinsic_scene();
-  testing::TempDir dir;
-  const auto image = testing::render_board(scene.camera, scene.board, scene.poses[0]);
-  REQUIRE(cv::imwrite((dir.path / "board.png").string(), image));
-  write(dir.path / "views.json", R"({"board": {"inner_corners": "8x6", "square_m": 0.08},
+  const auto scene = calibration::testing::extrinsic_scene();
+  ugvwatch::testing::TempDir dir;
+  const auto image = calibration::testing::render_board(scene.camera, scene.board, scene.poses[0]);
+  REQUIRE(cv::imwrite((dir.path() / "board.png").string(), image));
+  write(dir.path() / "views.json", R"({"board": {"inner_corners": "8x6", "square_m": 0.08},
     "views": [{"image": "board.png", "laser_points": [[2, 0], [2, 0.1], [2, 0.2]]}]})");
-  const auto views = resolve_views(read_views_file(dir.path / "views.json"), scene.camera.intrinsics);
+  const auto views = resolve_views(read_views_file(dir.path() / "views.json"), scene.camera.intrinsics);
   REQUIRE(views.size() == 1);
   CHECK(views[0].view.name == "view 1 (board.png)");
   REQUIRE(views[0].board.has_value());
-  const auto truth = testing::true_plane(scene.poses[0]);
+  const auto truth = calibration::testing::true_plane(scene.poses[0]);
   const auto& plane = views[0].view.plane;
   CHECK(std::acos(std::min(1.0, plane.normal.dot(truth.normal))) * 180.0 / std::numbers::pi < 0.5);
   CHECK(std::abs(plane.distance - truth.distance) < 0.005);
@@ -104,8 +104,8 @@ TEST_CASE("a view's image gives its plane through the board pose", "[calibration
 }
 
 TEST_CASE("views file errors name the file and the place", "[calibration]") {
-  testing::TempDir dir;
-  const auto path = dir.path / "views.json";
+  ugvwatch::testing::TempDir dir;
+  const auto path = dir.path() / "views.json";
   const auto fails_with = [&](const std::string& text, const std::string& expected) {
     write(path, text);
     INFO(text);
@@ -132,14 +132,14 @@ TEST_CASE("views file errors name the file and the place", "[calibration]") {
              "views[0].scans: first is after last");
   fails_with(R"({"board": {"inner_corners": "8by6", "square_m": 0.08}, "views": []})", "board: ");
 
-  write(dir.path / "bad.jsonl", R"({"start":0,"end":3,"ranges_mm":[1,2]})");
+  write(dir.path() / "bad.jsonl", R"({"start":0,"end":3,"ranges_mm":[1,2]})");
   write(path, R"({"views": [{"plane": {"normal": [0,0,1], "distance": 2}, "scip_dump": "bad.jsonl",
                   "select": {"bearing_deg": [-1, 1]}}]})");
   CHECK_THROWS_WITH(resolve_views(read_views_file(path), Intrinsics{}),
                     Catch::Contains("bad.jsonl:1") && Catch::Contains("2 ranges for steps 0..3"));
 
   std::vector<std::uint32_t> ranges(1081, 6000);
-  write(dir.path / "wall.jsonl", scip_dump_line(ranges));
+  write(dir.path() / "wall.jsonl", scip_dump_line(ranges));
   write(path, R"({"views": [{"plane": {"normal": [0,0,1], "distance": 2}, "scip_dump": "wall.jsonl",
                   "select": {"bearing_deg": [-1, 1], "range_m": [1, 3]}}]})");
   CHECK_THROWS_WITH(

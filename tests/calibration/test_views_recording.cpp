@@ -6,8 +6,8 @@
 #include <thread>
 
 #include "support/scan_collector.hpp"
+#include "support/temp_dir.hpp"
 #include "synthetic_views.hpp"
-#include "test_support.hpp"
 #include "ugvwatch/calibration/views_file.hpp"
 #include "ugvwatch/hokuyo/hokuyo_driver.hpp"
 #include "ugvwatch/replay/laser_recorder.hpp"
@@ -70,15 +70,15 @@ TEST_CASE("a view takes the board readings of a recording's scans", "[calibratio
       calibration::testing::laser_hits_on_panel(scene.laser_to_camera, scene.board, scene.poses[0], 0.0, rng);
   REQUIRE(hits.size() >= 20);
   const auto ranges = calibration::testing::scan_with_board(hits, 6.0);
-  calibration::testing::TempDir dir;
-  record(dir.path / "rec", ranges, 8);
+  ugvwatch::testing::TempDir dir;
+  record(dir.path() / "rec", ranges, 8);
 
-  std::ofstream(dir.path / "views.json") << R"({"views": [
+  std::ofstream(dir.path() / "views.json") << R"({"views": [
     {"plane": {"normal": [0, 0, 1], "distance": 2}, "recording": "rec", "scans": [2, 5],
      "select": {"bearing_deg": [-60, 60], "range_m": [0.3, 5.0]}},
     {"plane": {"normal": [0, 0, 1], "distance": 2}, "recording": "rec", "scans": 100,
      "select": {"bearing_deg": [-60, 60]}}]})";
-  const auto file = calibration::read_views_file(dir.path / "views.json");
+  const auto file = calibration::read_views_file(dir.path() / "views.json");
   calibration::ViewsFile one = file;
   one.views.resize(1);
   const auto views = calibration::resolve_views(one, calibration::Intrinsics{});

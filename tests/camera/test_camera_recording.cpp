@@ -9,6 +9,7 @@
 
 #include "camera/frame_log.hpp"
 #include "camera/wait_for.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/camera/camera_recorder.hpp"
 #include "ugvwatch/camera/camera_replay.hpp"
 #include "ugvwatch/camera/simulated_camera.hpp"
@@ -19,22 +20,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "ugvwatch-camera-test-XXXXXX").string();
-    REQUIRE(::mkdtemp(pattern.data()) != nullptr);
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  [[nodiscard]] const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using ugvwatch::testing::TempDir;
 
 constexpr int kWidth = 32, kHeight = 24, kStride = 40;
 

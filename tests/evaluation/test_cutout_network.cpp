@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "evaluation/temp_dir.hpp"
 #include "support/child_process.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/evaluation/cutout_dataset.hpp"
 #include "ugvwatch/evaluation/laser_dataset.hpp"
 #include "ugvwatch/laser/classifier.hpp"
@@ -16,6 +16,8 @@
 #include "ugvwatch/laser/model_io.hpp"
 #include "ugvwatch/sim/scenarios.hpp"
 #include "ugvwatch/sim/scene_simulator.hpp"
+
+using ugvwatch::testing::TempDir;
 
 using namespace ugvwatch;
 using namespace std::chrono_literals;

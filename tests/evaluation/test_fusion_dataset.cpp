@@ -3,7 +3,7 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 
-#include "temp_dir.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/evaluation/fusion_dataset.hpp"
 #include "ugvwatch/evaluation/fusion_evaluation.hpp"
 #include "ugvwatch/evaluation/fusion_report.hpp"
@@ -17,6 +17,8 @@
 #include "ugvwatch/sim/scene_simulator.hpp"
 #include "ugvwatch/wiring/laser_options.hpp"
 #include "ugvwatch/wiring/vision_options.hpp"
+
+using ugvwatch::testing::TempDir;
 
 namespace ev = ugvwatch::evaluation;
 using namespace ugvwatch;

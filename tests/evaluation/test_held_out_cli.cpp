@@ -2,15 +2,17 @@
 // to one time block of the real recordings, and `ugvwatch eval --held-out NAME=DIR` sets such
 // models side by side.
 #include <catch2/catch.hpp>
-#include <filesystem>
-#include <fstream>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 
-#include "evaluation/temp_dir.hpp"
 #include "support/child_process.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/evaluation/real_scans.hpp"
+
+using ugvwatch::testing::TempDir;
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;

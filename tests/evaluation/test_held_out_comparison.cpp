@@ -6,10 +6,12 @@
 #include <fstream>
 #include <string>
 
-#include "temp_dir.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/evaluation/held_out_comparison.hpp"
 #include "ugvwatch/evaluation/real_scans.hpp"
 #include "ugvwatch/laser/model_io.hpp"
+
+using ugvwatch::testing::TempDir;
 
 namespace ev = ugvwatch::evaluation;
 namespace fs = std::filesystem;

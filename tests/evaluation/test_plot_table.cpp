@@ -3,9 +3,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
-#include "temp_dir.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/evaluation/plot.hpp"
 #include "ugvwatch/evaluation/table.hpp"
+
+using ugvwatch::testing::TempDir;
 
 namespace ev = ugvwatch::evaluation;
 

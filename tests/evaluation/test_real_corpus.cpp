@@ -8,12 +8,14 @@
 #include <numbers>
 #include <string>
 
-#include "temp_dir.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/evaluation/real_corpus.hpp"
 #include "ugvwatch/evaluation/real_folds.hpp"
 #include "ugvwatch/evaluation/real_scans.hpp"
 #include "ugvwatch/evaluation/site_negatives.hpp"
 #include "ugvwatch/evaluation/static_clutter.hpp"
+
+using ugvwatch::testing::TempDir;
 
 namespace ev = ugvwatch::evaluation;
 using Approx = Catch::Detail::Approx;

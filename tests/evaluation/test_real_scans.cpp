@@ -7,9 +7,11 @@
 #include <numbers>
 #include <string>
 
-#include "temp_dir.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/evaluation/labels.hpp"
 #include "ugvwatch/evaluation/real_scans.hpp"
+
+using ugvwatch::testing::TempDir;
 
 namespace ev = ugvwatch::evaluation;
 using Approx = Catch::Detail::Approx;

@@ -1,10 +1,12 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 
-#include "temp_dir.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/evaluation/laser_training.hpp"
 #include "ugvwatch/evaluation/training_scenes.hpp"
 #include "ugvwatch/laser/model_io.hpp"
+
+using ugvwatch::testing::TempDir;
 
 namespace ev = ugvwatch::evaluation;
 namespace laser = ugvwatch::laser;

@@ -2,10 +2,8 @@
 // mixed by weight; and the files a user may get wrong.
 #include <catch2/catch.hpp>
 
-#include <fstream>
-#include <random>
-
 #include "scene.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/laser/classifier.hpp"
 #include "ugvwatch/laser/laser_detector.hpp"
 #include "ugvwatch/laser/model_io.hpp"
@@ -13,28 +11,11 @@
 using namespace ugvwatch;
 using namespace ugvwatch::laser;
 using namespace ugvwatch::laser::test;
+using ugvwatch::testing::TempDir;
 
 namespace {
 
 const std::filesystem::path kModels = std::filesystem::path(UGVWATCH_SOURCE_DIR) / "models";
-
-class ScratchDir {
- public:
-  ScratchDir() : path_(std::filesystem::temp_directory_path() / ("ugvwatch-ensemble-" + std::to_string(std::random_device{}()))) {
-    std::filesystem::create_directories(path_);
-  }
-  ~ScratchDir() { std::filesystem::remove_all(path_); }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  [[nodiscard]] std::filesystem::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(path_ / name, std::ios::binary) << text;
-    return path_ / name;
-  }
-  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
 
 Scan people_and_a_pole() {
   Scene scene;
@@ -56,7 +37,7 @@ std::string refused(const std::filesystem::path& path) {
 }  // namespace
 
 TEST_CASE("An ensemble's P_laser is the weighted mean of its members' P_laser") {
-  ScratchDir dir;
+  TempDir dir;
   std::filesystem::copy_file(kModels / "laser-cnn-cluster.cnn", dir.path() / "net.cnn");
   const auto ensemble = dir.write("mix.ens", "ugvwatch-laser-ensemble 1\n# boosted and the network\nmember 3 " +
                                                  (kModels / "laser-model.txt").string() + "\nmember 1 net.cnn\n");
@@ -82,7 +63,7 @@ TEST_CASE("An ensemble's P_laser is the weighted mean of its members' P_laser") 
 }
 
 TEST_CASE("Ensemble files a user may get wrong are refused, naming the line") {
-  ScratchDir dir;
+  TempDir dir;
   const std::string boosted = (kModels / "laser-model.txt").string();
   CHECK_THAT(refused(dir.write("one.ens", "ugvwatch-laser-ensemble 1\nmember 1 " + boosted + "\n")),
              Catch::Contains("at least two"));

@@ -70,7 +70,7 @@ void check_merged(RecordingReader& reader, const std::vector<Expected>& expected
 }  // namespace
 
 TEST_CASE("replay: merged events come in timestamp order, laser first on ties", "[replay][merge]") {
-  ScratchDir scratch;
+  TempDir scratch;
   const std::vector<std::int64_t> laser_ns = {10, 20, 20, 35, 50, 50, 70};
   const std::vector<std::int64_t> camera_ns = {5, 20, 30, 50, 60, 80, 90};
   write(scratch / "rec", laser_ns, camera_ns);
@@ -80,7 +80,7 @@ TEST_CASE("replay: merged events come in timestamp order, laser first on ties", 
 }
 
 TEST_CASE("replay: merging many pseudo-random timestamps matches a stable sort", "[replay][merge]") {
-  ScratchDir scratch;
+  TempDir scratch;
   std::vector<std::int64_t> laser_ns;
   std::vector<std::int64_t> camera_ns;
   const auto steps = pattern_bytes(2000, 42);
@@ -99,7 +99,7 @@ TEST_CASE("replay: merging many pseudo-random timestamps matches a stable sort",
 }
 
 TEST_CASE("replay: per-stream reads and merged reads share one lookahead", "[replay][merge]") {
-  ScratchDir scratch;
+  TempDir scratch;
   write(scratch / "rec", {1, 2, 3}, {2});
   auto reader = RecordingReader::open(scratch / "rec");
   REQUIRE(reader.ok());

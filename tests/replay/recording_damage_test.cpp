@@ -64,7 +64,7 @@ void flip_byte(const fs::path& path, std::uint64_t offset) {
 
 TEST_CASE("replay: truncating inside the last laser record keeps every record before it",
           "[replay][damage]") {
-  ScratchDir scratch;
+  TempDir scratch;
   const auto original = scratch / "original";
   const auto fixture = write_laser_recording(original, 5);
   const std::uint64_t last = fixture.record_offsets.back();
@@ -96,7 +96,7 @@ TEST_CASE("replay: truncating inside the last laser record keeps every record be
 }
 
 TEST_CASE("replay: truncating inside the last camera frame keeps every frame before it", "[replay][damage]") {
-  ScratchDir scratch;
+  TempDir scratch;
   const auto original = scratch / "original";
   std::vector<std::vector<std::byte>> pixels;
   std::uint64_t last = 0;
@@ -140,7 +140,7 @@ TEST_CASE("replay: truncating inside the last camera frame keeps every frame bef
 }
 
 TEST_CASE("replay: a flipped byte anywhere in a middle record skips only that record", "[replay][damage]") {
-  ScratchDir scratch;
+  TempDir scratch;
   const auto original = scratch / "original";
   const auto fixture = write_laser_recording(original, 5);
   const std::uint64_t begin = fixture.record_offsets[2];
@@ -167,7 +167,7 @@ TEST_CASE("replay: a flipped byte anywhere in a middle record skips only that re
 }
 
 TEST_CASE("replay: a bad CRC in the last record is a torn tail", "[replay][damage]") {
-  ScratchDir scratch;
+  TempDir scratch;
   const auto dir = scratch / "rec";
   const auto fixture = write_laser_recording(dir, 4);
   flip_byte(dir / "laser.rec", fixture.file_size - 1);
@@ -182,7 +182,7 @@ TEST_CASE("replay: a bad CRC in the last record is a torn tail", "[replay][damag
 
 TEST_CASE("replay: garbage between records is skipped by resynchronising on the sync word",
           "[replay][damage]") {
-  ScratchDir scratch;
+  TempDir scratch;
   const auto dir = scratch / "rec";
   const auto fixture = write_laser_recording(dir, 3);
   auto bytes = read_file(dir / "laser.rec");
@@ -206,7 +206,7 @@ TEST_CASE("replay: garbage between records is skipped by resynchronising on the 
 
 TEST_CASE("replay: records with an intact CRC but undefined content are skipped and reported",
           "[replay][damage]") {
-  ScratchDir scratch;
+  TempDir scratch;
   const auto dir = scratch / "rec";
   REQUIRE(RecordingWriter::create(dir, test_manifest()).ok());
   auto laser = spec_file_header(1, 1);

@@ -13,7 +13,7 @@ TEST_CASE("replay: reference CRC-32 is the standard one", "[replay][layout]") {
 }
 
 TEST_CASE("replay: laser.rec holds exactly the documented header and record bytes", "[replay][layout]") {
-  ScratchDir scratch;
+  TempDir scratch;
   const auto dir = scratch / "rec";
   {
     auto writer = RecordingWriter::create(dir, test_manifest("ugv1", 1), streams(true, false));
@@ -35,7 +35,7 @@ TEST_CASE("replay: laser.rec holds exactly the documented header and record byte
 
 TEST_CASE("replay: camera.rec frame payload is the documented frame header then the pixels",
           "[replay][layout]") {
-  ScratchDir scratch;
+  TempDir scratch;
   const auto dir = scratch / "rec";
   const auto pixels = pattern_bytes(3 * 2, 7);  // mono8, 2 wide with stride 3, 2 rows
   {
@@ -66,7 +66,7 @@ TEST_CASE("replay: camera.rec frame payload is the documented frame header then 
 }
 
 TEST_CASE("replay: manifest.json carries the documented fields", "[replay][layout]") {
-  ScratchDir scratch;
+  TempDir scratch;
   const auto dir = scratch / "rec";
   {
     auto writer = RecordingWriter::create(

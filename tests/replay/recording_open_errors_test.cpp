@@ -13,7 +13,7 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-fs::path make_recording(const ScratchDir& scratch) {
+fs::path make_recording(const TempDir& scratch) {
   const auto dir = scratch / "rec";
   auto writer = RecordingWriter::create(dir, test_manifest("ugv1", 5));
   REQUIRE(writer.ok());
@@ -36,7 +36,7 @@ void patch(const fs::path& path, std::size_t offset, std::initializer_list<std::
 }  // namespace
 
 TEST_CASE("replay: open refuses a missing directory and a missing manifest", "[replay][errors]") {
-  ScratchDir scratch;
+  TempDir scratch;
   CHECK_THAT(open_error(scratch / "nowhere"), Contains("nowhere: not a directory"));
   const auto dir = make_recording(scratch);
   fs::remove(dir / "manifest.json");
@@ -46,7 +46,7 @@ TEST_CASE("replay: open refuses a missing directory and a missing manifest", "[r
 }
 
 TEST_CASE("replay: open refuses a manifest that is not a valid version-1 manifest", "[replay][errors]") {
-  ScratchDir scratch;
+  TempDir scratch;
   const auto dir = make_recording(scratch);
   const auto manifest_with = [&](const std::string& text) {
     write_file(dir / "manifest.json", bytes_of(text));
@@ -84,7 +84,7 @@ TEST_CASE("replay: open refuses a manifest that is not a valid version-1 manifes
 
 TEST_CASE("replay: open refuses stream files with a bad header, naming file, offset and problem",
           "[replay][errors]") {
-  ScratchDir scratch;
+  TempDir scratch;
   const auto dir = make_recording(scratch);
   const auto laser = dir / "laser.rec";
   const auto pristine = read_file(laser);
@@ -130,7 +130,7 @@ TEST_CASE("replay: open refuses stream files with a bad header, naming file, off
 
 TEST_CASE("replay: the writer refuses a directory that is not empty and leaves it untouched",
           "[replay][errors]") {
-  ScratchDir scratch;
+  TempDir scratch;
   const auto dir = scratch / "busy";
   fs::create_directories(dir);
   write_file(dir / "notes.txt", bytes_of("keep me"));
@@ -155,7 +155,7 @@ TEST_CASE("replay: the writer refuses a directory that is not empty and leaves i
 
 TEST_CASE("replay: the writer creates missing parent directories and accepts an empty one",
           "[replay][errors]") {
-  ScratchDir scratch;
+  TempDir scratch;
   CHECK(RecordingWriter::create(scratch / "a" / "b" / "rec", test_manifest()).ok());
   fs::create_directories(scratch / "empty");
   CHECK(RecordingWriter::create(scratch / "empty", test_manifest()).ok());
@@ -163,7 +163,7 @@ TEST_CASE("replay: the writer creates missing parent directories and accepts an 
 
 TEST_CASE("replay: the writer rejects invalid requests with a reason and counts them as dropped",
           "[replay][errors]") {
-  ScratchDir scratch;
+  TempDir scratch;
   CHECK_THAT(RecordingWriter::create(scratch / "x", Manifest{}).error().message,
              Contains("needs a node name"));
   CHECK_THAT(

@@ -89,7 +89,7 @@ std::vector<StoredFrame> sample_frames() {
 }  // namespace
 
 TEST_CASE("replay: every laser event and frame written is read back identical", "[replay][roundtrip]") {
-  ScratchDir scratch;
+  TempDir scratch;
   const auto dir = scratch / "rec";
   const Manifest manifest{.created_ns = 1765700000000000000,
                           .node = "ugv1",
@@ -152,7 +152,7 @@ TEST_CASE("replay: every laser event and frame written is read back identical", 
 }
 
 TEST_CASE("replay: a stream that was not recorded is absent and reads as empty", "[replay][roundtrip]") {
-  ScratchDir scratch;
+  TempDir scratch;
   const auto dir = scratch / "rec";
   {
     auto writer = RecordingWriter::create(dir, test_manifest(), streams(false, true));
@@ -177,7 +177,7 @@ TEST_CASE("replay: a stream that was not recorded is absent and reads as empty",
 }
 
 TEST_CASE("replay: an empty stream (header only) reads as no records and no issues", "[replay][roundtrip]") {
-  ScratchDir scratch;
+  TempDir scratch;
   const auto dir = scratch / "rec";
   REQUIRE(RecordingWriter::create(dir, test_manifest()).ok());
   auto reader = RecordingReader::open(dir);
@@ -189,7 +189,7 @@ TEST_CASE("replay: an empty stream (header only) reads as no records and no issu
 }
 
 TEST_CASE("replay: laser and camera appends from two threads both arrive intact", "[replay][roundtrip]") {
-  ScratchDir scratch;
+  TempDir scratch;
   const auto dir = scratch / "rec";
   constexpr std::uint64_t kRecords = 200;
   {

@@ -128,7 +128,7 @@ class FileSizeLimit {
 
 TEST_CASE("replay: a write cut short by the file size limit is undone and later writes succeed",
           "[replay][faults]") {
-  ScratchDir scratch;
+  TempDir scratch;
   const auto dir = scratch / "rec";
   FileSizeLimit limit;
   // Room for two more 1024-byte records, then the third is cut in the middle.
@@ -138,7 +138,7 @@ TEST_CASE("replay: a write cut short by the file size limit is undone and later 
 }
 
 TEST_CASE("replay: a full file system (tmpfs) is survived without a torn record", "[replay][faults]") {
-  ScratchDir scratch;
+  TempDir scratch;
   const auto mount_point = scratch / "small-disk";
   fs::create_directories(mount_point);
   if (::mount("tmpfs", mount_point.c_str(), "tmpfs", 0, "size=64k") != 0) {
@@ -162,7 +162,7 @@ TEST_CASE("replay: a full file system (tmpfs) is survived without a torn record"
 
 TEST_CASE("replay: a recorder killed with SIGKILL leaves every completed record readable",
           "[replay][faults]") {
-  ScratchDir scratch;
+  TempDir scratch;
   const auto dir = scratch / "rec";
   constexpr std::size_t kPayload = 256 * 1024;  // large, so the kill is likely to land mid-write
   // Record i is a slice of one precomputed buffer, so the child spends its time in write(2).

@@ -1,7 +1,5 @@
 #include "replay_test_support.hpp"
 
-#include <stdlib.h>
-
 #include <algorithm>
 #include <fstream>
 #include <iterator>
@@ -10,17 +8,6 @@
 namespace ugvwatch::replay::test {
 
 namespace fs = std::filesystem;
-
-ScratchDir::ScratchDir() {
-  std::string pattern = (fs::temp_directory_path() / "ugvwatch-replay-test-XXXXXX").string();
-  if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed for " + pattern);
-  path_ = pattern;
-}
-
-ScratchDir::~ScratchDir() {
-  std::error_code ec;
-  fs::remove_all(path_, ec);
-}
 
 Manifest test_manifest(std::string node, std::int64_t created_ns) {
   Manifest manifest;

@@ -1,4 +1,4 @@
-// Helpers shared by the recording tests: scratch directories, raw file surgery, and an encoder
+// Helpers shared by the recording tests: raw file surgery, and an encoder
 // written from docs/formats.md alone, so that tests compare the library against the spec rather
 // than against itself.
 #pragma once
@@ -13,24 +13,13 @@
 #include <string_view>
 #include <vector>
 
+#include "support/temp_dir.hpp"
 #include "ugvwatch/replay/manifest.hpp"
 #include "ugvwatch/replay/recording_writer.hpp"
 
 namespace ugvwatch::replay::test {
 
-// A fresh directory under the system temp dir, removed with everything in it at scope exit.
-class ScratchDir {
- public:
-  ScratchDir();
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  ~ScratchDir();
-  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
-  std::filesystem::path operator/(std::string_view name) const { return path_ / name; }
-
- private:
-  std::filesystem::path path_;
-};
+using ugvwatch::testing::TempDir;
 
 Manifest test_manifest(std::string node = "ugv1", std::int64_t created_ns = 0);
 RecordingOptions streams(bool laser, bool camera,

@@ -9,35 +9,17 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <random>
 #include <regex>
 
 #include "support/child_process.hpp"
+#include "support/temp_dir.hpp"
 #include "web_client.hpp"
 
 namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using ugvwatch::testing::ChildProcess;
-
-class TempDir {
- public:
-  TempDir() {
-    std::random_device rd;
-    path_ = fs::temp_directory_path() / ("ugvwatch-view-test-" + std::to_string(rd()));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  [[nodiscard]] const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using ugvwatch::testing::TempDir;
 
 std::optional<fs::path> find_chromium() {
   const char* path = std::getenv("PATH");
