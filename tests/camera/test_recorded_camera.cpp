@@ -3,13 +3,14 @@
 // is down and looked for again.
 #include <unistd.h>
 
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cstring>
 #include <filesystem>
 
 #include "camera/frame_log.hpp"
 #include "camera/wait_for.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/camera/recorded_camera.hpp"
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/replay/recording_writer.hpp"
@@ -51,17 +52,11 @@ std::uint64_t burned_in(const Frame& f) {
   return seq;
 }
 
-fs::path temp_dir() {
-  std::string pattern = (fs::temp_directory_path() / "ugvwatch-recorded-camera-XXXXXX").string();
-  REQUIRE(::mkdtemp(pattern.data()) != nullptr);
-  return pattern;
-}
-
 }  // namespace
 
 TEST_CASE("recorded camera: frames paced by their recorded arrival, stamped now, and again from the start",
           "[camera][recording]") {
-  const auto dir = temp_dir();
+  const testing::TempDir dir;
   write_recording(dir / "rec");
   test::FrameLog log;
   const auto started = realtime_ns();
@@ -72,7 +67,6 @@ TEST_CASE("recorded camera: frames paced by their recorded arrival, stamped now,
   camera->stop();
   const auto frames = log.frames();
   const auto counters = camera->counters();
-  fs::remove_all(dir);
 
   CHECK(camera->backend() == "replay");
   REQUIRE(frames.size() >= kSeqs.size() + 4);
@@ -106,7 +100,7 @@ TEST_CASE("recorded camera: frames paced by their recorded arrival, stamped now,
 
 TEST_CASE("recorded camera: a recording that is not there is a camera that is down, until it is there",
           "[camera][recording][fault]") {
-  const auto dir = temp_dir();
+  const testing::TempDir dir;
   test::FrameLog log;
   camera::CameraTiming timing;
   timing.backoff_min = 20ms;
@@ -123,5 +117,4 @@ TEST_CASE("recorded camera: a recording that is not there is a camera that is do
   CHECK(camera->state() == SensorState::ok);
   CHECK(camera->counters().open_failures >= 1);
   camera->stop();
-  fs::remove_all(dir);
 }

@@ -2,10 +2,10 @@
 // frames composite real pedestrians where the scene's people stand → the daemon pairs scans and
 // frames, runs the vision module on the clusters the camera sees and fuses → UDP datagrams.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "daemon_rig.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/camera/simulated_camera.hpp"
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/sim/recording_synthesizer.hpp"
@@ -135,8 +135,8 @@ TEST_CASE("daemon: camera.backend = \"replay\" plays a recording's frames beside
           "[daemon][e2e][camera][recording]") {
   // The frames of a recorded run of the scene, from where the walker crosses in front of the robot;
   // the live (simulated) laser serves the same scene from the same moment.
-  const auto dir = std::filesystem::temp_directory_path() / ("ugvwatch-replay-camera-" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
+  const testing::TempDir tmp;
+  const auto dir = tmp / "recording";
   const auto defaults = testing::daemon_config(1, 1);
   const auto renderer = std::make_shared<sim::SceneFrameRenderer>(defaults.calibration, defaults.camera.width,
                                                                   defaults.camera.height, sprites());
@@ -162,7 +162,6 @@ TEST_CASE("daemon: camera.backend = \"replay\" plays a recording's frames beside
   daemon.start();
   const auto messages = alarms.collect(4s);
   CHECK(daemon.stop() == 0);
-  std::filesystem::remove_all(dir);
 
   std::size_t heartbeats_ok = 0, humans_with_camera = 0, camera_positive = 0;
   for (const auto& m : messages) {

@@ -3,14 +3,14 @@
 // on; a recorder whose disk fills up. For each: the daemon keeps running, its heartbeat (sent at
 // 10 Hz here, to sample the states finely) tells the truth, it recovers by itself, and nothing it
 // recorded before the fault is lost.
-#include <catch2/catch.hpp>
-
 #include <sys/resource.h>
 
+#include <catch2/catch.hpp>
 #include <csignal>
 #include <set>
 
 #include "daemon_rig.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/replay/laser_replay.hpp"
 
 using namespace ugvwatch;
@@ -18,13 +18,6 @@ using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
 namespace {
-
-struct TempDir {
-  fs::path path = fs::temp_directory_path() /
-                  ("ugvwatch-faults-" + std::to_string(::getpid()) + "-" +
-                   std::to_string(reinterpret_cast<std::uintptr_t>(this)));
-  ~TempDir() { fs::remove_all(path); }
-};
 
 struct Run {
   std::vector<output::HeartbeatMessage> heartbeats;
@@ -75,7 +68,8 @@ std::vector<std::string> fault_config(std::vector<std::string> extra = {}) {
 
 TEST_CASE("daemon faults: a sensor that stalls goes stale, then down, and streams again by itself",
           "[daemon][fault]") {
-  TempDir recording;
+  const testing::TempDir tmp;
+  const auto recording = tmp / "recording";
   testing::UdpCollector alarms;
   sim::SimulatedSensorOptions sensor_options;
   sensor_options.faults.stall_after = 60;  // 1.5 s into each connection
@@ -84,7 +78,7 @@ TEST_CASE("daemon faults: a sensor that stalls goes stale, then down, and stream
   sensor.start();
   testing::DaemonThread daemon(
       {}, testing::daemon_config(sensor.port(), alarms.port(),
-                                 fault_config({"record.directory=\"" + recording.path.string() + "\""})));
+                                 fault_config({"record.directory=\"" + recording.string() + "\""})));
   daemon.start();
   const auto run = split(alarms.collect(7s));
   CHECK(daemon.stop() == 0);
@@ -104,7 +98,7 @@ TEST_CASE("daemon faults: a sensor that stalls goes stale, then down, and stream
   });
   CHECK(after_stall >= 20);
   // Every scan the daemon processed, before and after the stall, is in the recording.
-  const auto recorded = recorded_scan_stamps(recording.path);
+  const auto recorded = recorded_scan_stamps(recording);
   for (const auto& d : run.detections) CHECK(recorded.count(d.stamp_ns) == 1);
 }
 
@@ -182,7 +176,8 @@ TEST_CASE("daemon faults: an alarm destination nobody listens on is counted, the
 
 TEST_CASE("daemon faults: a recorder whose disk fills up loses only what did not fit and says so",
           "[daemon][fault]") {
-  TempDir recording;
+  const testing::TempDir tmp;
+  const auto recording = tmp / "recording";
   testing::UdpCollector alarms;
   sim::SimulatedSensor sensor({}, std::make_unique<sim::SceneScanSource>(sim::ScenarioKind::gym_static, 3));
   sensor.start();
@@ -198,7 +193,7 @@ TEST_CASE("daemon faults: a recorder whose disk fills up loses only what did not
   {
     testing::DaemonThread daemon(
         {}, testing::daemon_config(sensor.port(), alarms.port(),
-                                   fault_config({"record.directory=\"" + recording.path.string() + "\"",
+                                   fault_config({"record.directory=\"" + recording.string() + "\"",
                                                  "record.fsync_interval_ms=100"})));
     daemon.start();
     messages = alarms.collect(6s);
@@ -216,7 +211,7 @@ TEST_CASE("daemon faults: a recorder whose disk fills up loses only what did not
   CHECK(run.heartbeats.back().laser == SensorState::ok);
   // What was recorded reads back without a torn record, and holds the scans of the first seconds
   // in order: everything up to the moment the disk filled.
-  const auto recorded = recorded_scan_stamps(recording.path);
+  const auto recorded = recorded_scan_stamps(recording);
   REQUIRE(recorded.size() >= 40);
   std::size_t before_fault = 0;
   for (const auto& d : run.detections) {

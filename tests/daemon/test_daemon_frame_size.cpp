@@ -3,12 +3,13 @@
 // (docs/cameras.md): an integer binning is used with scaled intrinsics, any other size is refused,
 // the camera "down" with the reason in the heartbeat, the laser alone alarming. Before, the vision
 // stage threw on a worker thread and the process aborted (exit 134).
-#include <catch2/catch.hpp>
-
 #include <unistd.h>
+
+#include <catch2/catch.hpp>
 
 #include "daemon_rig.hpp"
 #include "support/child_process.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/sim/recording_synthesizer.hpp"
 
 using namespace ugvwatch;
@@ -21,10 +22,9 @@ constexpr std::size_t kScans = 120;  // 3 s at 40 Hz
 
 // A 3 s recording, laser and 30 fps camera frames of 752 x 480 (textured, no people drawn).
 struct Recording {
-  fs::path dir;
+  testing::TempDir tmp;
+  fs::path dir = tmp / "recording";
   Recording() {
-    dir = fs::temp_directory_path() / ("ugvwatch-frame-size-" + std::to_string(::getpid()));
-    fs::remove_all(dir);
     sim::SynthesisOptions synthesis;
     // Several walkers, some of them in front of the camera.
     synthesis.scene = sim::ScenarioKind::gym_moving;
@@ -34,7 +34,6 @@ struct Recording {
     const auto made = sim::synthesize_recording(dir, synthesis);
     if (!made) throw std::runtime_error(made.error().message);
   }
-  ~Recording() { fs::remove_all(dir); }
 };
 
 struct Replayed {

@@ -1,11 +1,10 @@
 // ugvwatchd as a process, as systemd runs it: exit codes, --check-config, SIGTERM, SIGHUP.
-#include <catch2/catch.hpp>
-
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -13,6 +12,7 @@
 #include "daemon_rig.hpp"
 #include "support/child_process.hpp"
 #include "support/config_file.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/output/udp_sender.hpp"
 #include "ugvwatch/sim/recording_synthesizer.hpp"
 
@@ -218,8 +218,8 @@ TEST_CASE("ugvwatchd: listens on nothing, and datagrams sent to its socket chang
 
 TEST_CASE("ugvwatchd: SIGTERM in the middle of a full-speed replay with the vision stage busy stops in 2 s",
           "[daemon][process][fault]") {
-  const auto dir = fs::temp_directory_path() / ("ugvwatch-sigterm-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const testing::TempDir tmp;
+  const auto dir = tmp / "recording";
   sim::SynthesisOptions synthesis;
   synthesis.scene = sim::ScenarioKind::gym_moving;
   synthesis.seconds = 20;
@@ -239,5 +239,4 @@ TEST_CASE("ugvwatchd: SIGTERM in the middle of a full-speed replay with the visi
   CHECK(daemon.finish(10s) == 0);
   CHECK(std::chrono::steady_clock::now() - t0 < 2s);
   CHECK(daemon.err().find("stopped") != std::string::npos);
-  fs::remove_all(dir);
 }

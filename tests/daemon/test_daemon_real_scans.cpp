@@ -9,9 +9,10 @@
 #include <catch2/catch.hpp>
 
 #include "daemon_rig.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/evaluation/real_scans.hpp"
-#include "ugvwatch/laser/laser_detector.hpp"
 #include "ugvwatch/laser/classifier.hpp"
+#include "ugvwatch/laser/laser_detector.hpp"
 #include "ugvwatch/sim/recording_synthesizer.hpp"
 #include "ugvwatch/sim/scan_list_source.hpp"
 #include "ugvwatch/sim/sensor_profile.hpp"
@@ -51,8 +52,9 @@ TEST_CASE("daemon: real scans replayed report per scan what the laser detector f
   CHECK(sensor->last_step == 895);
   CHECK(sensor->rpm == 450);
 
-  const auto recording = fs::temp_directory_path() / ("ugvwatch-real-replay-" + std::to_string(::getpid()));
-  fs::remove_all(recording);
+  const testing::TempDir tmp;
+
+  const auto recording = tmp / "recording";
   sim::SynthesisOptions synthesis;
   synthesis.sensor = *sensor;
   synthesis.source = std::make_shared<sim::ScanListSource>(scans, sensor->first_step, false);
@@ -78,7 +80,6 @@ TEST_CASE("daemon: real scans replayed report per scan what the laser detector f
       if (const auto* d = std::get_if<output::DetectionMessage>(&m)) detections.push_back(*d);
   }
   CHECK(daemon.join() == 0);
-  fs::remove_all(recording);
   REQUIRE(detections.size() == scans.size());
 
   laser::LaserDetector detector(laser::load_classifier(model_file),

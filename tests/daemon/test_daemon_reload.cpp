@@ -1,14 +1,14 @@
 // SIGHUP applies each change by its scope (docs/configuration.md, "Reload"): ugvwatchd as a
 // process, a simulated Hokuyo over TCP, alarms over real UDP.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <csignal>
-
-#include <algorithm>
 #include <map>
 
 #include "daemon_rig.hpp"
 #include "support/child_process.hpp"
 #include "support/config_file.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/replay/laser_replay.hpp"
 
 using namespace ugvwatch;
@@ -188,7 +188,8 @@ TEST_CASE("reload: a change that cannot be built changes nothing, and the daemon
   d.rig.alarms.collect(500ms);
 
   // A valid file whose model does not exist, with a live change beside it: none of it is applied.
-  const auto missing = (fs::temp_directory_path() / "ugvwatch-no-such-model.txt").string();
+  const testing::TempDir empty;
+  const auto missing = (empty / "no-such-model.txt").string();
   d.reload({{"fusion", {"rule = \"max\""}}, {"laser_model", {"path = \"" + missing + "\""}}});
   REQUIRE(d.daemon.wait_for_stderr("reload failed", 5s));
   CHECK(d.daemon.err().find(missing) != std::string::npos);
@@ -223,8 +224,8 @@ TEST_CASE("reload: node.log_level applies at once, pipeline settings wait for a 
 
 TEST_CASE("reload: a recording started by SIGHUP holds the laser's conversation from its handshake",
           "[daemon][process][reload]") {
-  const auto dir = fs::temp_directory_path() / ("ugvwatch-reload-rec-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const testing::TempDir tmp;
+  const auto dir = tmp / "recording";
   RunningDaemon d;
   REQUIRE(d.streaming());
   d.reload({{"record", {"directory = \"" + dir.string() + "\""}}});
@@ -238,5 +239,4 @@ TEST_CASE("reload: a recording started by SIGHUP holds the laser's conversation 
   std::size_t scans = 0;
   replay.value().run(0.0, [&](const Scan&) { ++scans; }, [] { return true; });
   CHECK(scans > 20);
-  fs::remove_all(dir);
 }

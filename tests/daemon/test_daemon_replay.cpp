@@ -1,10 +1,10 @@
 // Replay: a live run recorded by the daemon itself, replayed twice as fast as possible, gives
 // byte-identical datagrams (but for sent_ns) and the same detections as the live run.
 #include <catch2/catch.hpp>
-
 #include <map>
 
 #include "daemon_rig.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/sim/recording_synthesizer.hpp"
 
 using namespace ugvwatch;
@@ -55,8 +55,8 @@ std::vector<std::string> replay_run(const fs::path& recording, std::vector<outpu
 }  // namespace
 
 TEST_CASE("daemon: replays are deterministic and match the live run", "[daemon][replay]") {
-  const auto dir = fs::temp_directory_path() / ("ugvwatch-replay-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const testing::TempDir tmp;
+  const auto dir = tmp / "recording";
 
   std::vector<output::AlarmMessage> live;
   {
@@ -96,13 +96,12 @@ TEST_CASE("daemon: replays are deterministic and match the live run", "[daemon][
     a.sent_ns = b.sent_ns = 0;
     CHECK(a == b);
   }
-  fs::remove_all(dir);
 }
 
 TEST_CASE("daemon: a recording replayed pass after pass repeats every pass, camera frames included",
           "[daemon][replay][camera]") {
-  const auto dir = fs::temp_directory_path() / ("ugvwatch-passes-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const testing::TempDir tmp;
+  const auto dir = tmp / "recording";
   sim::SynthesisOptions synthesis;
   synthesis.scene = sim::ScenarioKind::gym_static;
   synthesis.seconds = 3;
@@ -122,7 +121,6 @@ TEST_CASE("daemon: a recording replayed pass after pass repeats every pass, came
   const auto messages = alarms.collect(6s);
   const auto detections = detections_of(messages);
   CHECK(daemon.join() == 0);
-  fs::remove_all(dir);
 
   // One datagram per scan and pass; the second pass is the first again, a fixed time later, with
   // the same humans and the same camera probabilities.

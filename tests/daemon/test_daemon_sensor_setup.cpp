@@ -1,17 +1,18 @@
 // ugvwatchd run as a new user runs it: the built binary with the shipped configuration, only the
 // laser's address and the alarm destination set; against the UTM-30LX-EW and against another
 // Hokuyo whose PP reports other steps (docs/reliability.md, "Sensor and model setup").
-#include <catch2/catch.hpp>
-#include <csignal>
 #include <zlib.h>
 
 #include <array>
+#include <catch2/catch.hpp>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
 
 #include "daemon_rig.hpp"
 #include "support/child_process.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/evaluation/real_scans.hpp"
 #include "ugvwatch/sim/scan_list_source.hpp"
 #include "ugvwatch/sim/sensor_profile.hpp"
@@ -132,7 +133,8 @@ TEST_CASE("ugvwatchd from the build tree with the shipped config finds its model
 TEST_CASE("ugvwatchd: a laser_model.path that is set must exist, the error names it", "[daemon][process]") {
   auto sensor = start_sensor(sim::utm30lx_ew_parameters());
   testing::UdpCollector alarms;
-  const auto missing = (fs::temp_directory_path() / "ugvwatch-no-such-model.txt").string();
+  const testing::TempDir empty;
+  const auto missing = (empty / "no-such-model.txt").string();
   testing::ChildProcess daemon(
       newcomer_command(sensor->port(), alarms.port(), {"laser_model.path=\"" + missing + "\""}));
   CHECK(daemon.finish(10s) == 1);

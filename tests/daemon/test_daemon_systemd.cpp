@@ -1,16 +1,17 @@
 // systemd integration with a real unix datagram socket standing in for systemd's notify socket:
 // READY=1 and STATUS= at start, WATCHDOG=1 while the pipeline runs, none while it is stalled.
-#include <catch2/catch.hpp>
 #include <sys/socket.h>
 #include <sys/un.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <catch2/catch.hpp>
 #include <condition_variable>
 #include <cstdlib>
 #include <mutex>
 
 #include "daemon_rig.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace ugvwatch;
 using namespace std::chrono_literals;
@@ -20,8 +21,6 @@ namespace {
 class NotifySocket {
  public:
   NotifySocket() {
-    path_ = std::filesystem::temp_directory_path() / ("ugvwatch-notify-" + std::to_string(::getpid()));
-    std::filesystem::remove(path_);
     fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
     sockaddr_un addr{};
     addr.sun_family = AF_UNIX;
@@ -30,10 +29,7 @@ class NotifySocket {
     timeval tv{0, 50'000};
     ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
   }
-  ~NotifySocket() {
-    ::close(fd_);
-    std::filesystem::remove(path_);
-  }
+  ~NotifySocket() { ::close(fd_); }
   [[nodiscard]] std::string path() const { return path_.string(); }
   // Messages received within `duration`.
   std::vector<std::string> read_for(std::chrono::milliseconds duration) {
@@ -48,7 +44,8 @@ class NotifySocket {
   }
 
  private:
-  std::filesystem::path path_;
+  testing::TempDir dir_;
+  std::filesystem::path path_ = dir_ / "notify";
   int fd_ = -1;
 };
 

@@ -2,13 +2,12 @@
 // scanner on a pseudo-terminal behind a stable link, unplugged and back on a new pty, read by
 // `ugvwatch scip-dump --laser serial://LINK` and by ugvwatchd with laser.address = serial://LINK
 // (docs/design.md, "Serial transport").
-#include <catch2/catch.hpp>
-
 #include <fcntl.h>
 #include <sys/ioctl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <csignal>
 #include <sstream>
 #include <string>
@@ -17,6 +16,7 @@
 #include "daemon_rig.hpp"
 #include "support/child_process.hpp"
 #include "support/sim_process.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/sim/scene_scan_source.hpp"
 #include "ugvwatch/sim/sensor_profile.hpp"
 
@@ -135,7 +135,8 @@ TEST_CASE("scip-dump --laser serial://LINK: 300 scans of 768 steps as sent, thro
 
 TEST_CASE("scip-dump --laser serial://: a missing device is named, and a bad address refused",
           "[daemon][process][serial]") {
-  const auto missing = (fs::temp_directory_path() / "ugvwatch-no-such-tty").string();
+  const testing::TempDir empty;
+  const auto missing = (empty / "no-such-tty").string();
   testing::ChildProcess dump(
       {UGVWATCH_CLI_PATH, "scip-dump", "--laser", "serial://" + missing, "--count", "1", "--silence-limit", "1"});
   CHECK(dump.finish(10s) == 1);
@@ -156,14 +157,16 @@ TEST_CASE("scip-dump --laser serial://: a device another process holds is named 
   REQUIRE(::ioctl(held, TIOCEXCL) == 0);
   std::vector<std::string> argv = {UGVWATCH_CLI_PATH, "scip-dump", "--laser", sim.address(), "--count", "1",
                                    "--silence-limit", "1"};
-  const fs::path copy_dir = fs::temp_directory_path() / ("ugvwatch-busy-" + std::to_string(::getpid()));
+  const testing::TempDir copy_dir;
   if (::geteuid() == 0) {
     // Root may open an exclusive tty anyway: the reader runs as nobody, let through the
     // permissions (as a member of dialout would be) but not through TIOCEXCL; from a copy of
     // the binary, as the build tree may lie where nobody cannot reach.
     REQUIRE(::fchmod(held, 0666) == 0);
-    fs::create_directories(copy_dir);
-    fs::permissions(copy_dir, fs::perms::owner_all | fs::perms::group_exec | fs::perms::others_exec);
+    // The user nobody has to pass the link's directory, which mkdtemp made for its owner alone.
+    fs::permissions(fs::path(sim.link()).parent_path(), fs::perms::group_exec | fs::perms::others_exec,
+                    fs::perm_options::add);
+    fs::permissions(copy_dir.path(), fs::perms::owner_all | fs::perms::group_exec | fs::perms::others_exec);
     fs::copy_file(UGVWATCH_CLI_PATH, copy_dir / "ugvwatch", fs::copy_options::overwrite_existing);
     argv[0] = (copy_dir / "ugvwatch").string();
     argv.insert(argv.begin(), {"/usr/bin/setpriv", "--reuid=65534", "--regid=65534", "--clear-groups", "--"});
@@ -171,7 +174,6 @@ TEST_CASE("scip-dump --laser serial://: a device another process holds is named 
   testing::ChildProcess dump(argv);
   const int status = dump.finish(10s);
   ::close(held);
-  fs::remove_all(copy_dir);
   INFO(dump.err());
   CHECK(status == 1);
   CHECK(dump.err().find("serial device " + sim.link()) != std::string::npos);

@@ -2,12 +2,11 @@
 // behind a stable link (as /dev/serial/by-id names a USB scanner): streaming, another geometry,
 // the device unplugged and back on a new pty, absent at start, silent. Delivered scans are checked
 // value by value against what was sent, and their stamps against the sensor's own scan starts.
-#include <catch2/catch.hpp>
-
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <catch2/catch.hpp>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -20,6 +19,7 @@
 
 #include "support/pattern_source.hpp"
 #include "support/scan_collector.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/hokuyo/hokuyo_driver.hpp"
 #include "ugvwatch/sim/simulated_sensor.hpp"
@@ -33,18 +33,8 @@ namespace {
 
 // A link path of this test's own, removed at the end.
 struct LinkPath {
-  fs::path path;
-  LinkPath() {
-    static std::atomic<int> counter{0};
-    path = fs::temp_directory_path() /
-           ("ugvwatch-test-pty-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-    std::error_code ec;
-    fs::remove(path, ec);
-  }
-  ~LinkPath() {
-    std::error_code ec;
-    fs::remove(path, ec);
-  }
+  testing::TempDir dir;
+  fs::path path = dir / "pty";
 };
 
 struct SerialRig {

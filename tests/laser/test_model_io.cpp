@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "random.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/laser/model_io.hpp"
 #include "ugvwatch/laser/training.hpp"
 
@@ -70,10 +71,10 @@ TEST_CASE("laser: a model survives a round trip through its file exactly", "[las
   CHECK(back == m);
   CHECK(to_text(back) == text);
 
-  const auto path = std::filesystem::temp_directory_path() / "ugvwatch-test-laser.model";
+  const ugvwatch::testing::TempDir dir;
+  const auto path = dir.path() / "laser.model";
   save_model(path, m);
   CHECK(load_model(path) == m);
-  std::filesystem::remove(path);
 }
 
 TEST_CASE("laser: a hand-written model file reads as written", "[laser][model_io]") {

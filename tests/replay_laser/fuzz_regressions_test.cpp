@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "support/temp_dir.hpp"
 #include "ugvwatch/replay/laser_replay.hpp"
 #include "ugvwatch/replay/recording_writer.hpp"
 
@@ -12,6 +13,8 @@ using namespace ugvwatch;
 namespace fs = std::filesystem;
 
 namespace {
+
+using ugvwatch::testing::TempDir;
 
 // SCIP line checksum: the low 6 bits of the byte sum, plus 0x30.
 std::string checked(const std::string& body) {
@@ -59,27 +62,18 @@ std::string parameters_reply() {
 
 constexpr std::int64_t kStartNs = 1'765'700'000'000'000'000;
 
-struct ScratchDir {
-  fs::path path = fs::temp_directory_path() /
-                  ("ugvwatch-fuzz-regression-" + std::to_string(::getpid()) + "-" +
-                   std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
-  ~ScratchDir() {
-    std::error_code ignored;
-    fs::remove_all(path, ignored);
-  }
-};
-
 }  // namespace
 
 TEST_CASE(
     "fuzz regression: every scan of a received record is replayed, also when one record completes several") {
   // A socket read can return several scans at once, and the recorder keeps each read as one record.
   // LaserReplay used to return only the last scan a record completed.
-  ScratchDir dir;
+  const TempDir dir;
   replay::Manifest manifest;
   manifest.node = "test";
   {
-    auto writer = replay::RecordingWriter::create(dir.path, manifest, replay::RecordingOptions{true, false});
+    auto writer =
+        replay::RecordingWriter::create(dir.path(), manifest, replay::RecordingOptions{true, false});
     REQUIRE(writer.ok());
     const std::string sent = "PP;t\nMD0000000201000;t\n";
     const std::string first_read =
@@ -95,7 +89,7 @@ TEST_CASE(
         writer->append_laser(replay::LaserEventType::received, t0 + 80'000'000, bytes_of(second_read)).ok());
     REQUIRE(writer->close().ok());
   }
-  auto replay = replay::LaserReplay::open(dir.path);
+  auto replay = replay::LaserReplay::open(dir.path());
   REQUIRE(replay.ok());
   std::vector<std::vector<std::uint32_t>> ranges;
   std::vector<std::uint64_t> seqs;
@@ -112,12 +106,13 @@ TEST_CASE(
     "fuzz regression: a laser record stamped with no CLOCK_REALTIME time is skipped, not fed to the clock") {
   // A TM1 command recorded as sent at -9.1e18 ns made the sync sample's round trip overflow int64
   // (undefined behaviour), and the garbage sample then anchored the device clock.
-  ScratchDir dir;
+  const TempDir dir;
   replay::Manifest manifest;
   manifest.node = "test";
   const std::int64_t t0 = kStartNs;
   {
-    auto writer = replay::RecordingWriter::create(dir.path, manifest, replay::RecordingOptions{true, false});
+    auto writer =
+        replay::RecordingWriter::create(dir.path(), manifest, replay::RecordingOptions{true, false});
     REQUIRE(writer.ok());
     const std::string received = parameters_reply() + reply("TM0;t", "00", {}) +
                                  reply("TM1;t", "00", {checked(encoded(900, 4))}) +
@@ -133,7 +128,7 @@ TEST_CASE(
     REQUIRE(writer->append_laser(replay::LaserEventType::received, t0 + 30'000'000, bytes_of(received)).ok());
     REQUIRE(writer->close().ok());
   }
-  auto replay = replay::LaserReplay::open(dir.path);
+  auto replay = replay::LaserReplay::open(dir.path());
   REQUIRE(replay.ok());
   const Scan* s = replay->next_scan();
   REQUIRE(s != nullptr);

@@ -1,7 +1,6 @@
 // Record the live driver's conversation with the simulated sensor, replay it, and get the very
 // same scans; cut the recording anywhere inside a record and get every scan before the cut.
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -9,6 +8,7 @@
 #include "record_layout.hpp"
 #include "support/pattern_source.hpp"
 #include "support/scan_collector.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/hokuyo/hokuyo_driver.hpp"
 #include "ugvwatch/replay/laser_recorder.hpp"
 #include "ugvwatch/replay/laser_replay.hpp"
@@ -22,17 +22,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() / ("ugvwatch-test-" + std::to_string(::getpid()) + "-" +
-                                        std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
+using ugvwatch::testing::TempDir;
 
 std::vector<Scan> record_live(const fs::path& dir, std::size_t count, sim::SensorFaults faults = {}) {
   sim::SimulatedSensorOptions sensor_options;
@@ -101,9 +91,9 @@ bool is_prefix(const std::vector<Scan>& prefix, const std::vector<Scan>& whole) 
 }  // namespace
 
 TEST_CASE("record then replay gives the identical scans", "[replay][socket]") {
-  TempDir dir;
-  const auto live = record_live(dir.path, 30);
-  const auto replayed = replay_all(dir.path);
+  const TempDir dir;
+  const auto live = record_live(dir.path(), 30);
+  const auto replayed = replay_all(dir.path());
   // The recording may hold a scan or two that arrived while the driver was being stopped.
   REQUIRE(replayed.size() >= live.size());
   for (std::size_t i = 0; i < live.size(); ++i) {
@@ -113,22 +103,22 @@ TEST_CASE("record then replay gives the identical scans", "[replay][socket]") {
 }
 
 TEST_CASE("record then replay with a faulty sensor gives the identical scans", "[replay][socket][fault]") {
-  TempDir dir;
+  const TempDir dir;
   sim::SensorFaults faults;
   faults.bad_checksum_every = 5;
   faults.disconnect_after = 12;
   faults.split_writes = true;
-  const auto live = record_live(dir.path, 30, faults);
-  const auto replayed = replay_all(dir.path);
+  const auto live = record_live(dir.path(), 30, faults);
+  const auto replayed = replay_all(dir.path());
   REQUIRE(replayed.size() >= live.size());
   for (std::size_t i = 0; i < live.size(); ++i) CHECK(replayed[i] == live[i]);
 }
 
 TEST_CASE("a recording cut inside a record replays everything before the cut", "[replay][socket]") {
-  TempDir dir;
-  record_live(dir.path, 12);
-  const auto whole = replay_all(dir.path);
-  const auto offsets = record_offsets(dir.path);
+  const TempDir dir;
+  record_live(dir.path(), 12);
+  const auto whole = replay_all(dir.path());
+  const auto offsets = record_offsets(dir.path());
   REQUIRE(offsets.size() > 10);
 
   // The last record of the file, and a record in the middle that carries scan data.
@@ -136,15 +126,15 @@ TEST_CASE("a recording cut inside a record replays everything before the cut", "
   std::size_t middle = last / 2;
   while (offsets[middle + 1] - offsets[middle] < 1000) ++middle;  // a received chunk with scans
   for (const auto record : {middle, last}) {
-    TempDir cut_dir;
-    copy_truncated(dir.path, cut_dir.path, offsets[record]);
-    const auto before = replay_all(cut_dir.path);
+    const TempDir cut_dir;
+    copy_truncated(dir.path(), cut_dir.path(), offsets[record]);
+    const auto before = replay_all(cut_dir.path());
     CHECK(is_prefix(before, whole));
     // Shrink one copy a byte at a time, from the record's last byte down to its first.
-    copy_truncated(dir.path, cut_dir.path, offsets[record + 1] - 1);
+    copy_truncated(dir.path(), cut_dir.path(), offsets[record + 1] - 1);
     for (auto length = offsets[record + 1] - 1; length >= offsets[record]; --length) {
-      fs::resize_file(cut_dir.path / "laser.rec", length);
-      const auto replayed = replay_all(cut_dir.path);
+      fs::resize_file(cut_dir.path() / "laser.rec", length);
+      const auto replayed = replay_all(cut_dir.path());
       INFO("record " << record << " cut at byte " << length);
       REQUIRE(replayed.size() == before.size());
       REQUIRE(is_prefix(replayed, whole));
@@ -153,12 +143,12 @@ TEST_CASE("a recording cut inside a record replays everything before the cut", "
 }
 
 TEST_CASE("a recording served by the simulated sensor reaches a live driver unchanged", "[replay][socket]") {
-  TempDir dir;
-  record_live(dir.path, 20);
-  const auto recorded = replay_all(dir.path);
+  const TempDir dir;
+  record_live(dir.path(), 20);
+  const auto recorded = replay_all(dir.path());
   REQUIRE(recorded.size() >= 20);
 
-  auto source = sim::RecordingScanSource::open(dir.path, false);
+  auto source = sim::RecordingScanSource::open(dir.path(), false);
   REQUIRE(source.ok());
   sim::SimulatedSensor sensor({}, std::move(source).value());
   sensor.start();

@@ -1,10 +1,10 @@
 // A synthesized recording with camera frames reads back through the same replay classes the
 // daemon uses: every frame in order, with its stamps and pixels, beside the laser session.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <filesystem>
 
+#include "support/temp_dir.hpp"
 #include "ugvwatch/camera/camera_replay.hpp"
 #include "ugvwatch/replay/laser_replay.hpp"
 #include "ugvwatch/sim/recording_synthesizer.hpp"
@@ -14,11 +14,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct TempDir {
-  fs::path path = fs::temp_directory_path() / ("ugvwatch-synth-" + std::to_string(::getpid()) + "-" +
-                                               std::to_string(reinterpret_cast<std::uintptr_t>(this)));
-  ~TempDir() { fs::remove_all(path); }
-};
+using ugvwatch::testing::TempDir;
 
 // A frame whose pixels tell the scene time they were drawn for (row-major ramp plus the time).
 void draw(std::int64_t scene_ns, Frame& frame) {
@@ -33,7 +29,7 @@ void draw(std::int64_t scene_ns, Frame& frame) {
 }  // namespace
 
 TEST_CASE("sim: a synthesized recording with camera frames replays every frame in order", "[sim][camera][replay]") {
-  TempDir dir;
+  const TempDir dir;
   sim::SynthesisOptions options;
   options.scene = sim::ScenarioKind::gym_static;
   options.seconds = 2.0;
@@ -43,7 +39,7 @@ TEST_CASE("sim: a synthesized recording with camera frames replays every frame i
     drawn.push_back(scene_ns);
     draw(scene_ns, frame);
   };
-  const auto written = sim::synthesize_recording(dir.path, options);
+  const auto written = sim::synthesize_recording(dir.path(), options);
   REQUIRE(written);
   CHECK(written.value().scans == 80);  // 2 s at 40 Hz
   // The frames span the scans: 2 s at 30 fps, one period apart.
@@ -52,7 +48,7 @@ TEST_CASE("sim: a synthesized recording with camera frames replays every frame i
   CHECK(written.value().frames == static_cast<std::uint64_t>((2'000'000'000 + period - 1) / period));
   for (std::size_t i = 1; i < drawn.size(); ++i) CHECK(drawn[i] - drawn[i - 1] == period);
 
-  auto replay = camera::CameraReplay::open(dir.path);
+  auto replay = camera::CameraReplay::open(dir.path());
   REQUIRE(replay);
   std::size_t k = 0;
   while (const Frame* f = replay.value().next_frame()) {
@@ -71,7 +67,7 @@ TEST_CASE("sim: a synthesized recording with camera frames replays every frame i
   CHECK(replay.value().counters().frames == drawn.size());
 
   // The laser half is intact beside it.
-  auto laser = replay::LaserReplay::open(dir.path);
+  auto laser = replay::LaserReplay::open(dir.path());
   REQUIRE(laser);
   std::uint64_t scans = 0;
   while (laser.value().next_scan()) ++scans;
@@ -79,22 +75,22 @@ TEST_CASE("sim: a synthesized recording with camera frames replays every frame i
 }
 
 TEST_CASE("sim: without a render function the recording is laser-only", "[sim][replay]") {
-  TempDir dir;
+  const TempDir dir;
   sim::SynthesisOptions options;
   options.seconds = 0.5;
-  const auto written = sim::synthesize_recording(dir.path, options);
+  const auto written = sim::synthesize_recording(dir.path(), options);
   REQUIRE(written);
   CHECK(written.value().frames == 0);
-  CHECK_FALSE(camera::CameraReplay::open(dir.path));
+  CHECK_FALSE(camera::CameraReplay::open(dir.path()));
 }
 
 TEST_CASE("sim: a camera rate that is not positive is refused, naming it", "[sim][replay]") {
-  TempDir dir;
+  const TempDir dir;
   sim::SynthesisOptions options;
   options.seconds = 0.5;
   options.camera_fps = 0.0;
   options.render_frame = draw;
-  const auto written = sim::synthesize_recording(dir.path, options);
+  const auto written = sim::synthesize_recording(dir.path(), options);
   REQUIRE_FALSE(written);
   CHECK_THAT(written.error().message, Catch::Contains("camera_fps"));
 }

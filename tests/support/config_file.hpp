@@ -1,33 +1,25 @@
-// A configuration file in the temporary directory, removed at the end of the test; rewritten whole
+// A configuration file in a temporary directory of its own, removed at the end of the test; rewritten whole
 // (write + rename), as a deployment tool replaces it before a SIGHUP.
 #pragma once
-
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "support/temp_dir.hpp"
+
 namespace ugvwatch::testing {
 
 struct ConfigFile {
-  std::filesystem::path path;
-  explicit ConfigFile(const std::string& text) {
-    path = std::filesystem::temp_directory_path() /
-           ("ugvwatch-" + std::to_string(::getpid()) + "-" + std::to_string(counter()++) + ".toml");
-    write(text);
-  }
-  ~ConfigFile() { std::filesystem::remove(path); }
+  TempDir dir{"ugvwatch-config"};
+  std::filesystem::path path = dir / "ugvwatch.toml";
+  explicit ConfigFile(const std::string& text) { write(text); }
   ConfigFile(const ConfigFile&) = delete;
   ConfigFile& operator=(const ConfigFile&) = delete;
   void write(const std::string& text) const {
     const auto tmp = path.string() + ".new";
     std::ofstream(tmp) << text;
     std::filesystem::rename(tmp, path);
-  }
-  static int& counter() {
-    static int n = 0;
-    return n;
   }
 };
 

@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "support/child_process.hpp"
+#include "support/temp_dir.hpp"
 
 namespace ugvwatch::testing {
 
@@ -53,10 +54,8 @@ struct BrokerUser {
 class MosquittoBroker {
  public:
   // With a user: anonymous clients are refused and that user needs its password.
-  explicit MosquittoBroker(std::optional<BrokerUser> user = std::nullopt) : port_(free_loopback_port()) {
-    std::string pattern = (std::filesystem::temp_directory_path() / "ugvwatch-broker-XXXXXX").string();
-    if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    dir_ = pattern;
+  explicit MosquittoBroker(std::optional<BrokerUser> user = std::nullopt)
+      : port_(free_loopback_port()), dir_("ugvwatch-broker") {
     std::ofstream conf(dir_ / "mosquitto.conf");
     conf << "listener " << port_ << " 127.0.0.1\n"
          << "persistence false\n"
@@ -75,17 +74,12 @@ class MosquittoBroker {
     conf.close();
     start();
   }
-  ~MosquittoBroker() {
-    process_.reset();
-    std::error_code ignored;
-    std::filesystem::remove_all(dir_, ignored);
-  }
   MosquittoBroker(const MosquittoBroker&) = delete;
   MosquittoBroker& operator=(const MosquittoBroker&) = delete;
 
   [[nodiscard]] std::uint16_t port() const { return port_; }
   [[nodiscard]] std::string url() const { return "mqtt://127.0.0.1:" + std::to_string(port_); }
-  [[nodiscard]] const std::filesystem::path& dir() const { return dir_; }
+  [[nodiscard]] const std::filesystem::path& dir() const { return dir_.path(); }
 
   // Starts it (again, on the same port) and returns once it accepts connections.
   void start() {
@@ -109,7 +103,7 @@ class MosquittoBroker {
 
  private:
   std::uint16_t port_;
-  std::filesystem::path dir_;
+  TempDir dir_;  // before process_: the broker stops before its directory goes
   std::unique_ptr<ChildProcess> process_;
 };
 

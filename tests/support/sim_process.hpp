@@ -4,7 +4,6 @@
 
 #include <unistd.h>
 
-#include <atomic>
 #include <csignal>
 #include <filesystem>
 #include <stdexcept>
@@ -12,6 +11,7 @@
 #include <vector>
 
 #include "support/child_process.hpp"
+#include "support/temp_dir.hpp"
 
 namespace ugvwatch::testing {
 
@@ -48,7 +48,7 @@ class SimProcess {
 class PtySimProcess {
  public:
   explicit PtySimProcess(const std::vector<std::string>& flags = {}, int seconds = 60)
-      : link_(link_path()), process_(argv(link_, flags, seconds)) {
+      : link_((dir_ / "pty").string()), process_(argv(link_, flags, seconds)) {
     const std::string line = " on serial://" + link_;
     if (!process_.wait_for_stdout(line, std::chrono::seconds(20)))
       throw std::runtime_error("sim --pty did not start: " + process_.err());
@@ -57,26 +57,19 @@ class PtySimProcess {
   ~PtySimProcess() {
     ::kill(process_.pid(), SIGTERM);
     process_.finish(std::chrono::seconds(5));
-    std::error_code ec;
-    std::filesystem::remove(link_, ec);
   }
   [[nodiscard]] const std::string& link() const { return link_; }
   [[nodiscard]] std::string address() const { return "serial://" + link_; }
   ChildProcess& process() { return process_; }
 
  private:
-  static std::string link_path() {
-    static std::atomic<int> counter{0};
-    return (std::filesystem::temp_directory_path() /
-            ("ugvwatch-sim-pty-" + std::to_string(::getpid()) + "-" + std::to_string(counter++)))
-        .string();
-  }
   static std::vector<std::string> argv(const std::string& link, const std::vector<std::string>& flags, int seconds) {
     std::vector<std::string> a = {UGVWATCH_CLI_PATH, "sim", "--pty", link, "--scene", "gym_static",
                                   "--seconds", std::to_string(seconds)};
     a.insert(a.end(), flags.begin(), flags.end());
     return a;
   }
+  TempDir dir_{"ugvwatch-sim-pty"};
   std::string link_;
   ChildProcess process_;
 };
