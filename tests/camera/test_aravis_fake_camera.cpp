@@ -1,19 +1,18 @@
 // The Aravis backend for real: GigE Vision over loopback against Aravis' own fake camera
 // (arv-fake-gv-camera-0.8, package aravis-tools), run as a child process that the test kills and
 // restarts.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
 #include <atomic>
+#include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
 
 #include "aravis/gvcp_probe.hpp"
-#include "camera/child_process.hpp"
 #include "camera/fake_gige_camera.hpp"
 #include "camera/frame_log.hpp"
 #include "camera/wait_for.hpp"
+#include "support/child_process.hpp"
 #include "ugvwatch/camera/camera.hpp"
 
 using namespace ugvwatch;
@@ -44,7 +43,7 @@ TEST_CASE("camera: aravis streams from the fake GigE camera, notices it die and 
           "[camera][aravis]") {
   if (!fake_camera_usable()) return;
   const std::vector<std::string> command{kFakeCamera, "-i", "127.0.0.1"};
-  auto fake = std::make_unique<test::ChildProcess>(command);
+  auto fake = std::make_unique<testing::ChildProcess>(command, testing::ChildProcess::Output::discard);
   REQUIRE(fake->started());
   REQUIRE(test::wait_for([] { return gvcp_answers(); }, 10s));
 
@@ -80,7 +79,7 @@ TEST_CASE("camera: aravis streams from the fake GigE camera, notices it die and 
 
   // It comes back: the driver finds it again by itself and frames flow.
   const auto before = log.frame_count();
-  fake = std::make_unique<test::ChildProcess>(command);
+  fake = std::make_unique<testing::ChildProcess>(command, testing::ChildProcess::Output::discard);
   REQUIRE(fake->started());
   REQUIRE(test::wait_for([&] { return log.frame_count() >= before + 10; }, 30s));
   CHECK(cam.state() == SensorState::ok);
@@ -97,7 +96,7 @@ TEST_CASE("camera: aravis streams from the fake GigE camera, notices it die and 
 TEST_CASE("camera: a frame callback that throws leaves the aravis driver down with the reason and it streams again",
           "[camera][aravis][fault]") {
   if (!fake_camera_usable()) return;
-  test::ChildProcess fake({kFakeCamera, "-i", "127.0.0.1"});
+  testing::ChildProcess fake({kFakeCamera, "-i", "127.0.0.1"}, testing::ChildProcess::Output::discard);
   REQUIRE(fake.started());
   REQUIRE(test::wait_for([] { return gvcp_answers(); }, 10s));
 

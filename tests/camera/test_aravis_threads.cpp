@@ -1,19 +1,18 @@
 // The Aravis backend's own threads against Aravis' fake GigE camera (arv-fake-gv-camera-0.8) as a
 // child process: what runs on the grab path, and what is left running once the backend is gone.
-#include <catch2/catch.hpp>
-
 #include <signal.h>
 
 #include <atomic>
+#include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
 
 #include "aravis/aravis_backend.hpp"
 #include "aravis/gvcp_probe.hpp"
-#include "camera/child_process.hpp"
 #include "camera/fake_gige_camera.hpp"
 #include "camera/wait_for.hpp"
 #include "common/thread_count.hpp"
+#include "support/child_process.hpp"
 
 using namespace ugvwatch;
 using namespace std::chrono_literals;
@@ -61,7 +60,7 @@ TEST_CASE("camera: aravis hands over a frame already received at once, even whil
   // that GVCP read held a received frame back for Aravis' retries (seconds) whenever the camera had
   // just stopped answering; on the backend's monitor thread it holds nothing back.
   if (!fake_camera_usable()) return;
-  test::ChildProcess fake({kFakeCamera, "-i", "127.0.0.1"});
+  testing::ChildProcess fake({kFakeCamera, "-i", "127.0.0.1"}, testing::ChildProcess::Output::discard);
   REQUIRE(fake.started());
   REQUIRE(test::wait_for([] { return gvcp_answers(); }, 10s));
 
@@ -89,7 +88,8 @@ TEST_CASE("camera: aravis hands over a frame already received at once, even whil
 TEST_CASE("camera: aravis closes a GigE camera that died at once, and its backend leaves no thread behind",
           "[camera][aravis][threads]") {
   if (!fake_camera_usable()) return;
-  auto fake = std::make_unique<test::ChildProcess>(std::vector<std::string>{kFakeCamera, "-i", "127.0.0.1"});
+  auto fake = std::make_unique<testing::ChildProcess>(
+      std::vector<std::string>{kFakeCamera, "-i", "127.0.0.1"}, testing::ChildProcess::Output::discard);
   REQUIRE(fake->started());
   REQUIRE(test::wait_for([] { return gvcp_answers(); }, 10s));
 

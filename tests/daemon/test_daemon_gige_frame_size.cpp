@@ -3,14 +3,12 @@
 // streams 2048 x 2048; the frame size rule (docs/cameras.md) decides what the daemon does with it.
 // Before, the vision stage threw std::invalid_argument on a worker thread and the daemon aborted
 // ("terminate called recursively", exit 134): under systemd a restart loop without laser alarms.
-#include <catch2/catch.hpp>
-
 #include <signal.h>
 
+#include <catch2/catch.hpp>
 #include <cstdlib>
 
 #include "aravis/gvcp_probe.hpp"
-#include "camera/child_process.hpp"
 #include "camera/wait_for.hpp"
 #include "daemon_rig.hpp"
 #include "support/child_process.hpp"
@@ -51,7 +49,7 @@ void sort_into(std::vector<output::AlarmMessage> messages, std::vector<output::D
 
 // The fake camera on 127.0.0.1, the simulated laser, and ugvwatchd with `sets` for 12 s, then SIGTERM.
 Run run_daemon(const std::vector<std::string>& sets) {
-  test::ChildProcess fake({kFakeCamera, "-i", "127.0.0.1"});
+  testing::ChildProcess fake({kFakeCamera, "-i", "127.0.0.1"}, testing::ChildProcess::Output::discard);
   REQUIRE(fake.started());
   REQUIRE(test::wait_for([] { return gvcp_answers(); }, 10s));
   sim::SimulatedSensor sensor({}, std::make_unique<sim::SceneScanSource>(kScene, kSeed, kSceneStartNs));

@@ -1,50 +1,82 @@
-// Runs a program with its stdout and stderr captured, for end-to-end tests. Every wait has a
-// deadline; a child still running at the end is killed, so no test can hang on it.
+// Runs a program for an end-to-end test, its stdout and stderr captured or thrown away. Every wait
+// has a deadline; a child still running at the end is killed, so no test can hang on it, and the
+// kernel kills it if the test itself dies, so that no server is left holding a port. That signal
+// follows the thread that started the child: start it from the test's own thread.
 #pragma once
 
+#include <errno.h>
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
 #include <chrono>
 #include <string>
+#include <thread>
 #include <vector>
-
-extern char** environ;
 
 namespace ugvwatch::testing {
 
 class ChildProcess {
  public:
-  explicit ChildProcess(std::vector<std::string> argv) {
-    int out[2];
-    int err[2];
-    if (pipe2(out, O_CLOEXEC) != 0 || pipe2(err, O_CLOEXEC) != 0) return;
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_adddup2(&actions, out[1], STDOUT_FILENO);
-    posix_spawn_file_actions_adddup2(&actions, err[1], STDERR_FILENO);
-    posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  // `discard` for a child whose output nobody reads (a fake camera): a full pipe would block it.
+  enum class Output { capture, discard };
+
+  // argv[0] is looked up on PATH unless it holds a '/'. started() is false when it cannot be run.
+  explicit ChildProcess(std::vector<std::string> argv, Output output = Output::capture) {
+    captured_ = output == Output::capture;
+    int out[2] = {-1, -1};
+    int err[2] = {-1, -1};
+    int exec_error[2] = {-1, -1};
+    const int null = ::open("/dev/null", O_RDWR | O_CLOEXEC);
+    const auto close_all = [&] {
+      for (const int fd : {null, out[0], out[1], err[0], err[1], exec_error[0], exec_error[1]})
+        if (fd >= 0) ::close(fd);
+    };
+    if ((captured_ && (pipe2(out, O_CLOEXEC) != 0 || pipe2(err, O_CLOEXEC) != 0)) ||
+        pipe2(exec_error, O_CLOEXEC) != 0) {
+      close_all();
+      return;
+    }
     std::vector<char*> args;
     for (auto& a : argv) args.push_back(a.data());
     args.push_back(nullptr);
-    if (posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), environ) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&actions);
-    ::close(out[1]);
-    ::close(err[1]);
+    const pid_t parent = ::getpid();
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      // Between fork and exec only async-signal-safe calls: the test's other threads may hold locks.
+      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+      if (::getppid() != parent) ::_exit(127);  // the test died before prctl took effect
+      ::dup2(null, STDIN_FILENO);
+      ::dup2(captured_ ? out[1] : null, STDOUT_FILENO);
+      ::dup2(captured_ ? err[1] : null, STDERR_FILENO);
+      ::execvp(args[0], args.data());
+      const int error = errno;
+      [[maybe_unused]] const auto written = ::write(exec_error[1], &error, sizeof error);
+      ::_exit(127);
+    }
+    for (const int fd : {null, out[1], err[1], exec_error[1]})
+      if (fd >= 0) ::close(fd);
     out_fd_ = out[0];
     err_fd_ = err[0];
+    // The write end closes on a successful exec; an errno arriving instead means there was none.
+    int error = 0;
+    ssize_t n = 0;
+    do {
+      n = ::read(exec_error[0], &error, sizeof error);
+    } while (n < 0 && errno == EINTR);
+    ::close(exec_error[0]);
+    if (pid_ > 0 && n > 0) {
+      ::waitpid(pid_, nullptr, 0);
+      pid_ = -1;
+    }
   }
 
   ~ChildProcess() {
-    if (pid_ > 0 && !exited_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
+    kill();
     if (out_fd_ >= 0) ::close(out_fd_);
     if (err_fd_ >= 0) ::close(err_fd_);
   }
@@ -53,6 +85,25 @@ class ChildProcess {
 
   [[nodiscard]] bool started() const { return pid_ > 0; }
   [[nodiscard]] pid_t pid() const { return pid_; }
+
+  // True while the process runs (false once it exited or was killed).
+  bool running() {
+    if (pid_ <= 0 || exited_) return false;
+    if (::waitpid(pid_, &status_, WNOHANG) == pid_) exited_ = true;
+    return !exited_;
+  }
+
+  // E.g. SIGSTOP freezes the process (a device that stops answering), SIGCONT thaws it.
+  void signal(int number) {
+    if (pid_ > 0 && !exited_) ::kill(pid_, number);
+  }
+
+  // SIGKILL, as in a crash or a power cut; returns once the process is gone.
+  void kill() {
+    if (pid_ <= 0 || exited_) return;
+    ::kill(pid_, SIGKILL);
+    reap();
+  }
 
   // Reads until stderr contains `text` or the timeout passes; true if it appeared.
   bool wait_for_stderr(const std::string& text, std::chrono::milliseconds timeout) {
@@ -82,17 +133,25 @@ class ChildProcess {
   // Reads all output until the child closes it and exits; its exit code, or -1 on timeout
   // (then it is killed) or when it died of a signal.
   int finish(std::chrono::milliseconds timeout) {
+    if (pid_ <= 0) return -1;
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     while (out_fd_ >= 0 || err_fd_ >= 0)
       if (!pump(deadline)) break;
     if (out_fd_ >= 0 || err_fd_ >= 0) {
-      kill(pid_, SIGKILL);
+      kill();
+      return -1;
     }
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    exited_ = true;
-    if (out_fd_ >= 0 || err_fd_ >= 0) return -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    if (!captured_) {
+      // No end of output to wait for: the exit itself, polled.
+      while (running() && std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      if (running()) {
+        kill();
+        return -1;
+      }
+    }
+    reap();
+    return WIFEXITED(status_) ? WEXITSTATUS(status_) : -1;
   }
 
   [[nodiscard]] const std::string& out() const { return stdout_; }
@@ -112,6 +171,12 @@ class ChildProcess {
     return true;
   }
 
+  void reap() {
+    if (pid_ <= 0 || exited_) return;
+    ::waitpid(pid_, &status_, 0);
+    exited_ = true;
+  }
+
   static void read_from(const pollfd& entry, int& fd, std::string& into) {
     if (fd < 0 || entry.revents == 0) return;
     std::array<char, 4096> buffer{};
@@ -125,7 +190,9 @@ class ChildProcess {
   }
 
   pid_t pid_ = -1;
+  bool captured_ = false;
   bool exited_ = false;
+  int status_ = 0;
   int out_fd_ = -1;
   int err_fd_ = -1;
   std::string stdout_;
