@@ -4,8 +4,10 @@
 #include <array>
 #include <catch2/catch.hpp>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <tuple>
 
 #include "support/child_process.hpp"
 #include "support/temp_dir.hpp"
@@ -90,6 +92,32 @@ void check_reference(laser::CnnModel& model, const std::filesystem::path& refere
   CHECK(worst <= 1e-5);
 }
 
+// Simulated scans written as if they were real ones cut into four time blocks (block = scan % 4),
+// so that the per-block counts are known to the test.
+struct BlockCutouts {
+  std::filesystem::path path;
+  std::array<std::size_t, 4> records{}, positives{};
+};
+
+BlockCutouts export_block_cutouts(const std::filesystem::path& dir) {
+  BlockCutouts out;
+  out.path = dir / "blocks.cut";
+  evaluation::CutoutWriter writer(out.path, laser::CutoutParams{}, 2, "test");
+  const std::vector<evaluation::ScenarioRun> runs{{"gym_moving", 3, 40, 4, {}},
+                                                  {"cluttered_room", 4, 40, 4, {}}};
+  (void)evaluation::build_simulated_dataset(
+      runs, laser::SegmentationParams{}, {},
+      [&](const Scan& scan, const laser::Cluster& c, int label, evaluation::SampleOrigin o) {
+        const auto block = static_cast<std::uint8_t>(o.scan % 4);
+        ++out.records[block];
+        if (label > 0) ++out.positives[block];
+        writer.add(scan, c, label, {evaluation::CutoutSource::real, block, true, o.run, o.scan});
+      });
+  writer.close();
+  for (const auto p : out.positives) REQUIRE(p > 0);
+  return out;
+}
+
 }  // namespace
 
 TEST_CASE("A tiny cutout network trains deterministically, converges, and runs the same in C++") {
@@ -134,25 +162,11 @@ TEST_CASE("A tiny cutout network trains deterministically, converges, and runs t
 }
 
 TEST_CASE("The cutout trainer leaves out every block it is told to, and reports on each") {
-  // Simulated scans written as if they were real ones cut into four time blocks (block = scan % 4),
-  // so that the per-block counts are known here.
   TempDir dir;
-  const auto data = dir.path() / "blocks.cut";
-  evaluation::CutoutWriter writer(data, laser::CutoutParams{}, 2, "test");
-  std::array<std::size_t, 4> records{}, positives{};
-  const std::vector<evaluation::ScenarioRun> runs{{"gym_moving", 3, 40, 4, {}},
-                                                  {"cluttered_room", 4, 40, 4, {}}};
-  (void)evaluation::build_simulated_dataset(
-      runs, laser::SegmentationParams{}, {},
-      [&](const Scan& scan, const laser::Cluster& c, int label, evaluation::SampleOrigin o) {
-        const auto block = static_cast<std::uint8_t>(o.scan % 4);
-        ++records[block];
-        if (label > 0) ++positives[block];
-        writer.add(scan, c, label, {evaluation::CutoutSource::real, block, true, o.run, o.scan});
-      });
-  writer.close();
-  REQUIRE(positives[0] > 0);
-  REQUIRE(positives[2] > 0);
+  const auto cutouts = export_block_cutouts(dir.path());
+  const auto& data = cutouts.path;
+  const auto& records = cutouts.records;
+  const auto& positives = cutouts.positives;
 
   testing::ChildProcess trainer({UGVWATCH_SOURCE_DIR "/tools/train-laser-cnn", "--data", data.string(),
                                  "--out", (dir.path() / "without-0-2.cnn").string(), "--epochs", "2",
@@ -171,6 +185,70 @@ TEST_CASE("The cutout trainer leaves out every block it is told to, and reports 
   CHECK(held.at("0").at("positives").get<std::size_t>() == positives[0]);
   CHECK(held.at("2").at("positives").get<std::size_t>() == positives[2]);
   CHECK(report.at("held_out") == held.at("0"));
+}
+
+TEST_CASE(
+    "tools/cnn-inner-folds trains each pair of blocks once, chooses per outer block, and reuses its work") {
+  TempDir dir;
+  const auto cutouts = export_block_cutouts(dir.path());
+  const auto work = dir.path() / "inner";
+  const auto run = [&](std::vector<std::string> recipes) {
+    std::vector<std::string> argv{UGVWATCH_SOURCE_DIR "/tools/cnn-inner-folds",
+                                  "--data",
+                                  cutouts.path.string(),
+                                  "--work",
+                                  work.string(),
+                                  "--jobs",
+                                  "2"};
+    for (auto& r : recipes) {
+      argv.push_back("--recipe");
+      argv.push_back(std::move(r));
+    }
+    testing::ChildProcess tool(argv);
+    REQUIRE(tool.started());
+    const int code = tool.finish(300s);
+    return std::tuple{code, tool.out(), tool.err()};
+  };
+  const std::vector<std::string> recipes{"wide=--epochs 2 --width 8 --threads 1",
+                                         "narrow=--epochs 1 --width 2 --threads 1"};
+  const auto [code, out, err] = run(recipes);
+  INFO(err);
+  REQUIRE(code == 0);
+
+  // Four blocks: six pairs per recipe, each network reported on both blocks it did not see.
+  std::map<std::string, std::filesystem::file_time_type> trained;
+  for (const std::string name : {"wide", "narrow"})
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) {
+        const auto base = work / name / ("without-" + std::to_string(i) + "-" + std::to_string(j));
+        const auto report = nlohmann::json::parse(read_all(base.string() + ".json"));
+        const auto& held = report.at("held_out_blocks");
+        CHECK(held.size() == 2);
+        CHECK(held.at(std::to_string(i)).at("positives").get<std::size_t>() == cutouts.positives[i]);
+        CHECK(held.at(std::to_string(j)).at("positives").get<std::size_t>() == cutouts.positives[j]);
+        trained[base.string()] = std::filesystem::last_write_time(base.string() + ".cnn");
+      }
+  CHECK(trained.size() == 12);
+  // One row per outer block, and a choice among the recipes for each.
+  const auto chosen_at = out.find("chosen: ");
+  REQUIRE(chosen_at != std::string::npos);
+  std::istringstream choices(out.substr(chosen_at + 8));
+  for (int k = 0; k < 4; ++k) {
+    std::string choice;
+    choices >> choice;
+    INFO(choice);
+    CHECK((choice == std::to_string(k) + "=wide" || choice == std::to_string(k) + "=narrow"));
+  }
+
+  // Run again: nothing is retrained, and the table is the same.
+  const auto [again_code, again_out, again_err] = run(recipes);
+  CHECK(again_code == 0);
+  CHECK(again_out == out);
+  for (const auto& [base, stamp] : trained) CHECK(std::filesystem::last_write_time(base + ".cnn") == stamp);
+
+  const auto [bad_code, bad_out, bad_err] = run({"no-equals-sign"});
+  CHECK(bad_code != 0);
+  CHECK_THAT(bad_err, Catch::Contains("--recipe 'no-equals-sign'"));
 }
 
 TEST_CASE("A wrong or corrupt cutout model file is refused with an error naming what is wrong") {
