@@ -1,9 +1,10 @@
 // The vision module on one 752 x 480 semi-synthetic frame: the adaptive-ROI classification of the
 // clusters of a typical scan (three or five projected clusters between 4.5 and 14 m, three of them
 // people)
-// against OpenCV's full-frame detectMultiScale with the same default people detector. Goal: the
-// ROI path costs at most 1/20 of the full frame. Both run on one thread (cv::setNumThreads(1)):
-// the pipeline gives each worker its own clusters.
+// against OpenCV's full-frame detectMultiScale with the same default people detector and its
+// default parameters. Goal: the ROI path for five clusters costs at most 1/30 of the full frame
+// (`ugvwatch bench` prints the ratios). Both run on one thread (cv::setNumThreads(1)): the
+// pipeline gives each worker its own clusters.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -32,7 +33,7 @@ std::optional<Scene> make_scene() {
       *video, std::filesystem::temp_directory_path() / "ugvwatch-vision-sprites");
   auto backgrounds = synthesis::load_backgrounds({752, 480}, synthesis::default_background_names());
   if (backgrounds.empty()) return std::nullopt;
-  const CameraModel camera(config::CalibrationSettings{}, {752, 480});
+  const CameraModel camera(vision::CameraGeometry{}, {752, 480});
   const synthesis::FrameSynthesizer synth(camera, library, std::move(backgrounds));
   const std::vector<synthesis::SyntheticPerson> people{
       {4.5, 1.0, 1.75, 3}, {8.0, -1.5, 1.70, 20}, {11.0, 2.0, 1.80, 41}};
@@ -56,7 +57,7 @@ void BM_VisionAdaptiveRois(benchmark::State& state) {
     return;
   }
   cv::setNumThreads(1);
-  const VisionDetector detector(CameraModel(config::CalibrationSettings{}, {752, 480}),
+  const VisionDetector detector(CameraModel(vision::CameraGeometry{}, {752, 480}),
                                 default_people_model(), VisionOptions{});
   RoiWorkspace ws;
   std::vector<ClusterVision> out;

@@ -615,10 +615,16 @@ std::vector<Setting> build_settings() {
   // [laser_model]
   s.push_back(make("laser_model", "path", R::detectors, &Config::laser_model, &LaserModelSettings::path,
                    optional_text(non_empty_text)));
-  unset_means(s.back(), "the installed model: share/ugvwatch/laser-model.txt beside the executable's bin/, "
+  unset_means(s.back(), "the installed model: share/ugvwatch/laser-ensemble.txt beside the executable's bin/, "
                          "then the install prefix (docs/configuration.md)");
   s.push_back(make("laser_model", "threshold", R::live, &Config::laser_model, &LaserModelSettings::threshold,
                    number(closed(0.0, 1.0))));
+  s.push_back(make("laser_model", "keep_threshold", R::live, &Config::laser_model,
+                   &LaserModelSettings::keep_threshold, number(closed(0.0, 1.0))));
+  s.push_back(make("laser_model", "keep_radius", R::live, &Config::laser_model, &LaserModelSettings::keep_radius,
+                   number(above(0.0, 10.0))));
+  s.push_back(make("laser_model", "keep_seconds", R::live, &Config::laser_model,
+                   &LaserModelSettings::keep_seconds, number(above(0.0, 2.0))));
   // Training settings: the daemon reads the model file, so a change has no effect on it.
   s.push_back(make("laser_model", "rounds", R::live, &Config::laser_model, &LaserModelSettings::rounds,
                    integer(1, 10000)));
@@ -677,6 +683,30 @@ std::vector<Setting> build_settings() {
   s.push_back(make("alarm", "multicast_interface", R::output, &Config::alarm,
                    &AlarmSettings::multicast_interface, text(interface_check)));
   s.push_back(make("alarm", "zone", R::live, &Config::alarm, &AlarmSettings::zone, alarm_zone()));
+  s.push_back(make("alarm", "confirm_hits", R::live, &Config::alarm, &AlarmSettings::confirm_hits, integer(1, 100)));
+  s.push_back(make("alarm", "confirm_scans", R::live, &Config::alarm, &AlarmSettings::confirm_scans, integer(1, 100)));
+  s.push_back(make("alarm", "confirm_radius", R::live, &Config::alarm, &AlarmSettings::confirm_radius,
+                   number(above(0.0, 10.0))));
+  // [mqtt]: a change restarts the MQTT client alone (docs/mqtt.md).
+  const auto mqtt = [&s](std::string_view name, auto member, auto codec) {
+    s.push_back(make("mqtt", name, R::mqtt_client, &Config::mqtt, member, std::move(codec)));
+  };
+  mqtt("url", &MqttSettings::url, text([](const std::string& value) -> std::string {
+         if (value.empty()) return "";
+         auto parsed = parse_broker_url(value);
+         return parsed ? "" : parsed.errors().front().message;
+       }));
+  mqtt("qos_detection", &MqttSettings::qos_detection, integer(0, 2));
+  mqtt("qos_heartbeat", &MqttSettings::qos_heartbeat, integer(0, 2));
+  mqtt("username", &MqttSettings::username, text(any_text));
+  mqtt("password_file", &MqttSettings::password_file, text(any_text));
+  mqtt("ca_file", &MqttSettings::ca_file, text(any_text));
+  mqtt("cert_file", &MqttSettings::cert_file, text(any_text));
+  mqtt("key_file", &MqttSettings::key_file, text(any_text));
+  mqtt("keepalive_s", &MqttSettings::keepalive_s, integer(5, 3600));
+  mqtt("queue_messages", &MqttSettings::queue_messages, integer(1, 100000));
+  mqtt("reconnect_backoff_min_ms", &MqttSettings::reconnect_backoff_min_ms, integer(10, 600000));
+  mqtt("reconnect_backoff_max_ms", &MqttSettings::reconnect_backoff_max_ms, integer(10, 600000));
   // [pipeline]: queues and threads are sized once.
   const auto pipeline = [&s](std::string_view name, auto member, auto codec) {
     s.push_back(make("pipeline", name, R::process, &Config::pipeline, member, std::move(codec)));
@@ -723,9 +753,9 @@ std::vector<Setting> settings() {
 }
 
 std::span<const std::string_view> sections() {
-  static constexpr std::array<std::string_view, 13> names{
-      "node",   "laser",    "camera", "calibration", "segmentation", "laser_model", "vision",
-      "fusion", "tracking", "alarm",  "pipeline",    "record",       "replay"};
+  static constexpr std::array<std::string_view, 14> names{
+      "node",     "laser", "camera", "calibration", "segmentation", "laser_model", "vision",
+      "fusion",   "tracking", "alarm", "mqtt",      "pipeline",     "record",      "replay"};
   return names;
 }
 

@@ -11,7 +11,9 @@
 #include "ugvwatch/vision/svm_model.hpp"
 #include "ugvwatch/wiring/laser_options.hpp"
 #include "ugvwatch/wiring/model_location.hpp"
+#include "ugvwatch/wiring/mqtt_options.hpp"
 #include "ugvwatch/wiring/sensor_options.hpp"
+#include "ugvwatch/wiring/vision_options.hpp"
 
 namespace ugvwatch::daemon {
 
@@ -30,7 +32,12 @@ std::string heartbeat_reason(std::string_view reason) {
 }
 
 pipeline::DecisionSettings decision_settings(const config::Config& c) {
-  return {c.fusion.rule, c.fusion.threshold, c.laser_model.threshold, c.alarm.zone};
+  return {c.fusion.rule,
+          c.fusion.threshold,
+          c.laser_model.threshold,
+          {c.laser_model.keep_threshold, c.laser_model.keep_radius, c.laser_model.keep_seconds},
+          c.alarm.zone,
+          {c.alarm.confirm_hits, c.alarm.confirm_scans, c.alarm.confirm_radius}};
 }
 
 std::optional<DetectionStages> make_detection_stages(const config::Config& config, bool camera_frames,
@@ -42,21 +49,25 @@ std::optional<DetectionStages> make_detection_stages(const config::Config& confi
     return std::nullopt;
   }
   try {
-    stages.laser = std::make_unique<laser::LaserDetector>(laser::load_model(*model_search.found),
+    stages.laser = std::make_unique<laser::LaserDetector>(laser::load_classifier(*model_search.found),
                                                           wiring::segmentation_params(config.segmentation));
   } catch (const std::exception& e) {
     error = std::string("laser_model.path: ") + e.what();
     return std::nullopt;
   }
   stages.model_path = model_search.found->string();
-  stages.model_crc32 = wiring::file_digest(*model_search.found);
+  stages.model_kind = laser::classifier_kind(stages.laser->classifier());
+  std::vector<std::filesystem::path> model_files{*model_search.found};
+  if (const auto* ensemble = std::get_if<laser::Ensemble>(&stages.laser->classifier()))
+    for (const auto& m : ensemble->members) model_files.emplace_back(m.file);
+  stages.model_crc32 = wiring::files_digest(model_files);
 
   if (config.vision.enabled && camera_frames) {
     try {
       const cv::Size frame_size(config.camera.width, config.camera.height);
       auto vision_detector = std::make_unique<vision::VisionDetector>(
           vision::CameraModel(config.calibration, frame_size), vision::load_svm_model(config.vision.model),
-          vision::VisionOptions::from_settings(config.vision));
+          wiring::vision_options(config.vision));
       stages.camera = std::make_unique<VisionStage>(std::move(vision_detector), config.calibration,
                                                     std::max(0, config.pipeline.workers - 1));
       stages.frame_gate = FrameSizeGate{frame_size};
@@ -212,6 +223,16 @@ void Components::fill_heartbeat(output::HeartbeatMessage& hb, std::int64_t now_n
     std::lock_guard lock(publisher_mutex);
     hb.send_errors = publisher->send_errors();
   }
+  // The broker's state is the machine's, not the recording's: not in a replay's heartbeats.
+  hb.mqtt = std::nullopt;
+  hb.mqtt_reason = std::nullopt;
+  hb.mqtt_dropped = std::nullopt;
+  if (mqtt && !replay_time) {
+    const auto status = mqtt->status();
+    hb.mqtt = status.connected ? SensorState::ok : SensorState::down;
+    if (!status.connected) hb.mqtt_reason = heartbeat_reason(status.reason);
+    hb.mqtt_dropped = status.dropped_detections;
+  }
   hb.record_errors = std::nullopt;
   if (recording.writer && !replay_time) {
     std::uint64_t lost =
@@ -268,12 +289,43 @@ void Components::stop_sensors() {
   }
 }
 
+output::Result<std::unique_ptr<mqtt::MqttOutput>> Components::make_mqtt(const config::Config& settings) {
+  if (settings.mqtt.url.empty()) return std::unique_ptr<mqtt::MqttOutput>();
+  auto options = wiring::mqtt_output_options(settings);
+  if (!options) return options.error();
+  auto made = mqtt::MqttOutput::create(std::move(options).value());
+  if (!made) return made.error();
+  return std::move(made).value();
+}
+
+void Components::replace_mqtt(std::unique_ptr<mqtt::MqttOutput> next) {
+  {
+    std::lock_guard lock(publisher_mutex);
+    publisher->set_fleet_output(nullptr);
+  }
+  // The old client goes first: both use the node name as client id, and a broker lets one in.
+  if (mqtt) mqtt->stop();
+  mqtt = std::move(next);
+  if (!mqtt) return;
+  mqtt->start();
+  std::lock_guard lock(publisher_mutex);
+  publisher->set_fleet_output(mqtt.get());
+}
+
 void Components::stop() {
   replay_stop = true;
   if (replay_thread.joinable()) replay_thread.join();
   if (camera_replay_thread.joinable()) camera_replay_thread.join();
   stop_sensors();
   if (pipeline) pipeline->stop();
+  // After the pipeline: its last detections are queued before "offline" is published.
+  if (mqtt) {
+    {
+      std::lock_guard lock(publisher_mutex);
+      publisher->set_fleet_output(nullptr);
+    }
+    mqtt->stop();
+  }
 }
 
 }  // namespace ugvwatch::daemon

@@ -13,6 +13,7 @@
 #include "ugvwatch/daemon/service_notifier.hpp"
 #include "ugvwatch/replay/laser_replay.hpp"
 #include "ugvwatch/replay/recording_reader.hpp"
+#include "ugvwatch/wiring/alarm_options.hpp"
 
 namespace ugvwatch::daemon {
 
@@ -31,7 +32,9 @@ pipeline::PipelineOptions pipeline_options(const config::Config& c, bool replay)
   o.fusion_rule = decision.fusion_rule;
   o.threshold = decision.threshold;
   o.laser_threshold = decision.laser_threshold;
+  o.laser_hysteresis = decision.laser_hysteresis;
   o.zone = decision.zone;
+  o.alarm_confirmation = decision.alarm_confirmation;
   o.frame_width = c.camera.width;
   o.frame_height = c.camera.height;
   return o;
@@ -114,15 +117,23 @@ std::unique_ptr<Components> Daemon::build(const config::Config& config, std::str
   auto stages = make_detection_stages(config, c->replay ? replay_frames : camera_configured, error);
   if (!stages) return nullptr;
   c->set_laser_model(stages->model_path, stages->model_crc32);
-  spdlog::info("laser model: {} (crc32 {})", stages->model_path, stages->model_crc32);
+  spdlog::info("laser model: {} ({}, crc32 {})", stages->model_path, stages->model_kind, stages->model_crc32);
 
-  auto sender = output::UdpSender::open(output::sender_options(config.alarm));
+  auto sender = output::UdpSender::open(wiring::sender_options(config.alarm));
   if (!sender) {
     error = "alarm.destinations: " + sender.error().message;
     return nullptr;
   }
   c->publisher = std::make_unique<output::AlarmPublisher>(config.node.name, std::move(sender).value());
+  auto fleet = Components::make_mqtt(config);
+  if (!fleet) {
+    error = fleet.error().message;
+    return nullptr;
+  }
+  c->mqtt = std::move(fleet).value();
+  c->publisher->set_fleet_output(c->mqtt.get());
   c->sink = std::make_unique<AlarmSink>(config, *c->publisher, c->publisher_mutex);
+  if (options_.cycle_observer) c->sink->set_observer(options_.cycle_observer);
   // Odometry is a live input: a replay has none recorded, and tracks on replay stay robot-relative.
   if (!c->replay && config.tracking.enabled && !config.tracking.odometry.empty()) {
     auto odometry = OdometryInput::open(config.tracking.odometry);
@@ -270,6 +281,7 @@ int Daemon::run() {
     return 1;
   }
   components_->pipeline->start();
+  if (components_->mqtt) components_->mqtt->start();
   if (components_->laser) components_->laser->start();
   if (components_->camera) components_->camera->start();
   const auto source = options_.replay_directory.empty() ? "laser " + config_.laser.address.to_string()

@@ -6,6 +6,7 @@ find_package(ZLIB REQUIRED)
 ugvwatch_add_module(ugvwatch_evaluation
   SOURCES
     laser_dataset.cpp
+    cutout_dataset.cpp
     json_lines.cpp
     real_scans.cpp
     static_clutter.cpp
@@ -13,6 +14,7 @@ ugvwatch_add_module(ugvwatch_evaluation
     real_corpus.cpp
     real_folds.cpp
     real_folds_report.cpp
+    held_out_comparison.cpp
     labels.cpp
     metrics.cpp
     table.cpp

@@ -18,7 +18,7 @@ constexpr std::size_t kReplayLookahead = 4;
 
 // Preallocates every slot's buffers, so that no copy into the queue allocates after start.
 template <typename T, typename Prepare>
-void prepare_slots(SpscPoolQueue<T>& queue, Prepare prepare) {
+void prepare_slots(common::SpscPoolQueue<T>& queue, Prepare prepare) {
   std::vector<T*> taken;
   while (T* slot = queue.try_acquire()) {
     prepare(*slot);
@@ -44,6 +44,8 @@ Pipeline::Pipeline(PipelineOptions options, std::unique_ptr<laser::LaserDetector
       scans_(options.scan_queue, &wakeup_),
       frames_(options.frame_queue, &wakeup_),
       sync_(replay_sync(options)),
+      laser_hysteresis_(options.laser_hysteresis),
+      alarm_confirmation_(options.alarm_confirmation),
       latencies_ms_(kLatencyWindow, 0.0) {
   prepare_slots(scans_, [](Scan& s) {
     s.ranges_mm.reserve(1081);
@@ -161,19 +163,19 @@ void Pipeline::shed() {
   if (options_.timing == Timing::replay || sync_.waiting_scans() <= 1) return;
   last_shed_mono_ns_ = monotonic_ns();
   switch (options_.shed_policy) {
-    case config::ShedPolicy::drop_oldest:
+    case ShedPolicy::drop_oldest:
       while (sync_.waiting_scans() > 1) {
         sync_.release_head();  // unprocessed: shed
         ++scans_shed_;
       }
       break;
-    case config::ShedPolicy::drop_newest:
+    case ShedPolicy::drop_newest:
       while (sync_.waiting_scans() > 1) {
         sync_.drop_tail();
         ++scans_shed_;
       }
       break;
-    case config::ShedPolicy::laser_only:
+    case ShedPolicy::laser_only:
       backlog_left_ = std::max(backlog_left_, sync_.waiting_scans() - 1);
       break;
   }
@@ -219,6 +221,17 @@ void Pipeline::apply_pending_update() {
       options_.threshold = update->decision->threshold;
       options_.laser_threshold = update->decision->laser_threshold;
       options_.zone = update->decision->zone;
+      if (update->decision->laser_hysteresis != options_.laser_hysteresis) {
+        options_.laser_hysteresis = update->decision->laser_hysteresis;
+        laser_hysteresis_ = HumanHysteresis(options_.laser_hysteresis);
+        laser_hysteresis_.reserve(seen_humans_.capacity());
+      }
+      // New confirmation rules start from an empty history: the old one was counted by other rules.
+      if (update->decision->alarm_confirmation != options_.alarm_confirmation) {
+        options_.alarm_confirmation = update->decision->alarm_confirmation;
+        alarm_confirmation_ = AlarmConfirmation(options_.alarm_confirmation);
+        alarm_confirmation_.reserve(seen_humans_.capacity());
+      }
     }
     if (update->laser) std::swap(laser_, update->laser);
     if (update->replace_camera) std::swap(camera_, update->camera);
@@ -336,6 +349,11 @@ void Pipeline::process(const Scan& scan, const Frame* frame, bool skip_vision) {
   // As much room as the detector made for the most clusters a scan can have: no cycle allocates.
   if (p_camera_.capacity() < detections_.capacity()) p_camera_.reserve(detections_.capacity());
   if (result_.clusters.capacity() < detections_.capacity()) result_.clusters.reserve(detections_.capacity());
+  if (seen_humans_.capacity() < detections_.capacity()) {
+    seen_humans_.reserve(detections_.capacity());
+    alarm_confirmation_.reserve(detections_.capacity());
+    laser_hysteresis_.reserve(detections_.capacity());
+  }
   p_camera_.assign(detections_.size(), std::nullopt);
   result_.had_frame = frame != nullptr;
   result_.vision_skipped = skip_vision && frame != nullptr && camera_ != nullptr;
@@ -346,8 +364,9 @@ void Pipeline::process(const Scan& scan, const Frame* frame, bool skip_vision) {
   result_.scan_seq = scan.seq;
   result_.stamp_ns = scan.host_ns;
   result_.received_ns = scan.received_ns;
-  result_.alarm = false;
   result_.clusters.resize(detections_.size());
+  seen_humans_.clear();
+  laser_hysteresis_.begin_scan(scan.host_ns);
   for (std::size_t i = 0; i < detections_.size(); ++i) {
     const auto& d = detections_[i];
     auto& c = result_.clusters[i];
@@ -360,12 +379,30 @@ void Pipeline::process(const Scan& scan, const Frame* frame, bool skip_vision) {
     c.p_camera = p_camera_[i];
     c.p = fusion::fuse(options_.fusion_rule, c.p_laser, c.p_camera);
     // Judged by the laser alone, a cluster meets the laser's own operating point (laser_model.threshold,
-    // measured on held-out real scans; docs/evaluation.md), not the fusion's.
-    c.human = c.p >= (c.p_camera ? options_.threshold : options_.laser_threshold);
+    // measured on held-out real scans; docs/evaluation.md), not the fusion's; near a human of the
+    // last laser_model.keep_seconds, the lower keep_threshold (docs/laser.md, "Keeping a person").
+    if (c.p_camera) {
+      c.human = c.p >= options_.threshold;
+    } else {
+      c.human = c.p >= options_.laser_threshold ||
+                (c.p >= options_.laser_hysteresis.keep_threshold && laser_hysteresis_.near_recent(c.x, c.y));
+    }
     c.in_zone = options_.zone.contains(c.x, c.y);
-    result_.alarm = result_.alarm || (c.human && c.in_zone);
+    if (c.human) seen_humans_.push_back({c.x, c.y, c.in_zone});
   }
+  laser_hysteresis_.end_scan(seen_humans_);
+  result_.alarm = alarm_confirmation_.update(seen_humans_);
+  result_.scan = &scan;
+  result_.frame = frame;
+  result_.detections = detections_;
+  const bool camera_ran = frame != nullptr && camera_ != nullptr && !skip_vision;
+  result_.regions = camera_ran ? camera_->regions() : std::span<const CameraRegion>{};
+  if (result_.regions.size() != detections_.size()) result_.regions = {};
   sink_.on_cycle(result_);
+  result_.scan = nullptr;
+  result_.frame = nullptr;
+  result_.detections = {};
+  result_.regions = {};
   ++cycles_;
   if (options_.timing == Timing::live) record_latency(realtime_ns() - scan.received_ns);
 }

@@ -5,24 +5,6 @@
 
 namespace ugvwatch::vision {
 
-VisionOptions VisionOptions::from_settings(const config::VisionSettings& s) {
-  if (s.window_px[0] != hog_window_size.height || s.window_px[1] != hog_window_size.width)
-    throw std::invalid_argument("vision.window_px: only [128, 64] is supported (the paper's HOG window)");
-  VisionOptions o;
-  o.method = s.method;
-  o.fixed_window = {s.fixed_roi[0], s.fixed_roi[1]};
-  o.adaptive.region = {s.roi[0], s.roi[1]};
-  o.adaptive.min_window = {s.min_window[0], s.min_window[1]};
-  o.adaptive.stride_px = s.stride_px;
-  o.adaptive.scale_factor = s.scale_factor;
-  o.adaptive.probability_threshold = s.probability_threshold;
-  o.limits.max_range_m = s.max_range;
-  validate(o.adaptive);
-  if (!(o.fixed_window.height_m > 0.0 && o.fixed_window.width_m > 0.0))
-    throw std::invalid_argument("vision.fixed_roi: both sizes must be positive");
-  return o;
-}
-
 VisionDetector::VisionDetector(CameraModel camera, SvmModel model, VisionOptions options)
     : VisionDetector(std::move(camera), std::make_shared<const HogClassifier>(std::move(model)), options) {}
 
@@ -37,24 +19,40 @@ std::unique_ptr<VisionDetector> VisionDetector::with_camera(CameraModel camera) 
   return std::unique_ptr<VisionDetector>(new VisionDetector(std::move(camera), classifier_, options_));
 }
 
+ClusterVision VisionDetector::locate(const laser::Cluster& cluster) const {
+  ClusterVision out;
+  out.projection = project_cluster(camera_, cluster, options_.limits);
+  out.visibility = out.projection.visibility;
+  if (!out.projection.seen()) return out;
+  const bool adaptive = options_.method == RoiMethod::adaptive;
+  const Roi roi =
+      place_roi(camera_, out.projection, adaptive ? options_.adaptive.region : options_.fixed_window);
+  out.roi = pixel_rect(roi.rect);
+  return out;
+}
+
 ClusterVision VisionDetector::classify(const cv::Mat& frame, const laser::Cluster& cluster,
                                        RoiWorkspace& ws) const {
+  check_frame(frame);  // a wrong frame is an error whether or not this cluster is seen
+  ClusterVision out = locate(cluster);
+  if (out.seen()) classify_region(frame, out, ws);
+  return out;
+}
+
+void VisionDetector::check_frame(const cv::Mat& frame) const {
   if (frame.type() != CV_8UC1 || frame.size() != camera_.image_size())
     throw std::invalid_argument(
         "vision: the frame must be 8-bit mono of " + std::to_string(camera_.image_size().width) + " x " +
         std::to_string(camera_.image_size().height) + " pixels, got " + std::to_string(frame.cols) + " x " +
         std::to_string(frame.rows) + " of type " + std::to_string(frame.type()));
-  ClusterVision out;
-  out.projection = project_cluster(camera_, cluster, options_.limits);
-  out.visibility = out.projection.visibility;
-  if (!out.projection.seen()) return out;
+}
 
-  const bool adaptive = options_.method == config::RoiMethod::adaptive;
-  const Roi roi =
-      place_roi(camera_, out.projection, adaptive ? options_.adaptive.region : options_.fixed_window);
-  out.roi = pixel_rect(roi.rect);
+void VisionDetector::classify_region(const cv::Mat& frame, ClusterVision& out, RoiWorkspace& ws) const {
+  check_frame(frame);
+  if (!out.seen()) throw std::invalid_argument("vision: classify_region of a cluster the camera does not see");
+  const bool adaptive = options_.method == RoiMethod::adaptive;
   out.visibility = extract_region(frame, out.roi, ws.region);
-  if (!out.seen()) return out;
+  if (!out.seen()) return;
 
   // The scale of the pixel rectangle actually cut, so that rounding does not bias the pyramid.
   const double px_per_m_x =
@@ -66,11 +64,10 @@ ClusterVision VisionDetector::classify(const cv::Mat& frame, const laser::Cluste
   if (!out.decision.evaluated) {
     // The region is smaller than one HOG window: too far for this camera.
     out.visibility = Visibility::too_far;
-    return out;
+    return;
   }
   out.p_camera = out.decision.probability;
   out.positive = out.decision.positive;
-  return out;
 }
 
 void VisionDetector::classify_all(const cv::Mat& frame, std::span<const laser::Cluster> clusters,

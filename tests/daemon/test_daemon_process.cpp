@@ -1,11 +1,10 @@
 // ugvwatchd as a process, as systemd runs it: exit codes, --check-config, SIGTERM, SIGHUP.
-#include <catch2/catch.hpp>
-
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -13,6 +12,7 @@
 #include "daemon_rig.hpp"
 #include "support/child_process.hpp"
 #include "support/config_file.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/output/udp_sender.hpp"
 #include "ugvwatch/sim/recording_synthesizer.hpp"
 
@@ -60,7 +60,7 @@ TEST_CASE("ugvwatchd: --check-config accepts a valid file and names key and line
   CHECK(std::count(bad_arg.err().begin(), bad_arg.err().end(), '\n') == 1);
 }
 
-TEST_CASE("ugvwatchd: SIGHUP reloads a good config, keeps running on a bad one; SIGTERM stops in 2 s",
+TEST_CASE("ugvwatchd: SIGHUP reloads a good config, keeps running on a bad one, SIGTERM stops in 2 s",
           "[daemon][process]") {
   testing::UdpCollector alarms;
   sim::SimulatedSensor sensor({}, std::make_unique<sim::SceneScanSource>(sim::ScenarioKind::gym_static, 2));
@@ -69,6 +69,10 @@ TEST_CASE("ugvwatchd: SIGHUP reloads a good config, keeps running on a bad one; 
   testing::ChildProcess daemon({UGVWATCH_DAEMON_PATH, "--config", file.path.string()});
   REQUIRE(daemon.started());
 
+  // From its first detection on (its start-up, much longer under a sanitizer, is not the subject).
+  for (int i = 0; i < 150; ++i) {
+    if (count_with_rule(alarms.collect(100ms), "mean") > 0) break;
+  }
   const auto before = alarms.collect(1500ms);
   CHECK(count_with_rule(before, "mean") > 20);
 
@@ -154,6 +158,10 @@ TEST_CASE("ugvwatchd: listens on nothing, and datagrams sent to its socket chang
     }
     return messages;
   };
+  // From its first detection on (its start-up, much longer under a sanitizer, is not the subject).
+  for (int i = 0; i < 150; ++i) {
+    if (count_with_rule(collect(100ms), "mean") > 0) break;
+  }
   const auto before = collect(1500ms);
   REQUIRE(daemon_socket);
   REQUIRE(count_with_rule(before, "mean") > 20);
@@ -210,8 +218,8 @@ TEST_CASE("ugvwatchd: listens on nothing, and datagrams sent to its socket chang
 
 TEST_CASE("ugvwatchd: SIGTERM in the middle of a full-speed replay with the vision stage busy stops in 2 s",
           "[daemon][process][fault]") {
-  const auto dir = fs::temp_directory_path() / ("ugvwatch-sigterm-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const testing::TempDir tmp;
+  const auto dir = tmp / "recording";
   sim::SynthesisOptions synthesis;
   synthesis.scene = sim::ScenarioKind::gym_moving;
   synthesis.seconds = 20;
@@ -231,5 +239,4 @@ TEST_CASE("ugvwatchd: SIGTERM in the middle of a full-speed replay with the visi
   CHECK(daemon.finish(10s) == 0);
   CHECK(std::chrono::steady_clock::now() - t0 < 2s);
   CHECK(daemon.err().find("stopped") != std::string::npos);
-  fs::remove_all(dir);
 }

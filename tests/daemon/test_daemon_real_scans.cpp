@@ -1,7 +1,7 @@
 // Real scans through the whole daemon: a real recording (docs/evaluation.md, "Real scans") written
 // as the recording of the sensor that measured it, replayed by the daemon; every scan gives one
 // detection datagram whose humans are exactly the clusters the laser detector, run on the scan by
-// itself, finds at laser_model.threshold. This ties the daemon's datagrams to the scan-level measure
+// itself, finds at laser_model.threshold, and those its hysteresis keeps. This ties the daemon's datagrams to the scan-level measure
 // the evaluation reports.
 #include <unistd.h>
 
@@ -9,9 +9,10 @@
 #include <catch2/catch.hpp>
 
 #include "daemon_rig.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/evaluation/real_scans.hpp"
+#include "ugvwatch/laser/classifier.hpp"
 #include "ugvwatch/laser/laser_detector.hpp"
-#include "ugvwatch/laser/model_io.hpp"
 #include "ugvwatch/sim/recording_synthesizer.hpp"
 #include "ugvwatch/sim/scan_list_source.hpp"
 #include "ugvwatch/sim/sensor_profile.hpp"
@@ -23,6 +24,15 @@ namespace fs = std::filesystem;
 
 TEST_CASE("daemon: real scans replayed report per scan what the laser detector finds",
           "[daemon][replay][real]") {
+  // The boosted model by its path, and the shipped cutout networks by their bare file names, which
+  // the daemon finds among the installed models (the build tree's share/ugvwatch here).
+  const std::string model_setting =
+      GENERATE(as<std::string>{}, testing::shipped_laser_model(), "laser-cnn-cluster.cnn", "laser-cnn-point.cnn",
+               "laser-ensemble.txt");
+  INFO(model_setting);
+  const auto model_file = model_setting.find('/') == std::string::npos
+                              ? (fs::path(UGVWATCH_SOURCE_DIR) / "models" / model_setting).string()
+                              : model_setting;
   const auto dir =
       evaluation::real_laser_dir(fs::path(UGVWATCH_SOURCE_DIR) / ".." / "shared" / "data" / "real-laser");
   if (!dir) {
@@ -42,8 +52,9 @@ TEST_CASE("daemon: real scans replayed report per scan what the laser detector f
   CHECK(sensor->last_step == 895);
   CHECK(sensor->rpm == 450);
 
-  const auto recording = fs::temp_directory_path() / ("ugvwatch-real-replay-" + std::to_string(::getpid()));
-  fs::remove_all(recording);
+  const testing::TempDir tmp;
+
+  const auto recording = tmp / "recording";
   sim::SynthesisOptions synthesis;
   synthesis.sensor = *sensor;
   synthesis.source = std::make_shared<sim::ScanListSource>(scans, sensor->first_step, false);
@@ -59,7 +70,7 @@ TEST_CASE("daemon: real scans replayed report per scan what the laser detector f
   // The shipped model at the shipped threshold: what a user's daemon runs on such scans.
   const auto config = testing::daemon_config(
       1, alarms.port(),
-      {"alarm.send_empty=true", "laser_model.path=\"" + testing::shipped_laser_model() + "\"",
+      {"alarm.send_empty=true", "laser_model.path=\"" + model_setting + "\"",
        "laser_model.threshold=" + std::to_string(config::LaserModelSettings{}.threshold)});
   testing::DaemonThread daemon(options, config);
   daemon.start();
@@ -69,17 +80,36 @@ TEST_CASE("daemon: real scans replayed report per scan what the laser detector f
       if (const auto* d = std::get_if<output::DetectionMessage>(&m)) detections.push_back(*d);
   }
   CHECK(daemon.join() == 0);
-  fs::remove_all(recording);
   REQUIRE(detections.size() == scans.size());
 
-  laser::LaserDetector detector(laser::load_model(testing::shipped_laser_model()),
+  laser::LaserDetector detector(laser::load_classifier(model_file),
                                 wiring::segmentation_params(config.segmentation));
-  std::size_t humans = 0;
+  // The decision written out: P_laser at the threshold, or at keep_threshold near a human of the
+  // scans of the last keep_seconds (docs/laser.md, "Keeping a person"), by the datagrams' stamps.
+  const auto& m = config.laser_model;
+  std::vector<std::pair<std::int64_t, std::vector<laser::Point2>>> history;
+  std::size_t humans = 0, kept = 0;
   for (std::size_t k = 0; k < scans.size(); ++k) {
     INFO("scan " << k);
+    const auto stamp = detections[k].stamp_ns;
+    const auto near_recent = [&](laser::Point2 p) {
+      for (const auto& [t, past] : history) {
+        if (stamp - t > static_cast<std::int64_t>(m.keep_seconds * 1e9)) continue;
+        for (const auto& q : past)
+          if (laser::distance(p, q) <= m.keep_radius) return true;
+      }
+      return false;
+    };
     std::vector<laser::Point2> expected;
-    for (const auto& d : detector.detect(scans[k]))
-      if (d.probability >= config.laser_model.threshold) expected.push_back(d.cluster.centroid);
+    for (const auto& d : detector.detect(scans[k])) {
+      if (d.probability >= m.threshold) {
+        expected.push_back(d.cluster.centroid);
+      } else if (d.probability >= m.keep_threshold && near_recent(d.cluster.centroid)) {
+        expected.push_back(d.cluster.centroid);
+        ++kept;
+      }
+    }
+    history.emplace_back(stamp, expected);
     // The datagram lists humans nearest first; compare as sets.
     std::vector<laser::Point2> reported;
     for (const auto& h : detections[k].humans) reported.push_back({h.x, h.y});
@@ -95,4 +125,5 @@ TEST_CASE("daemon: real scans replayed report per scan what the laser detector f
     humans += expected.size();
   }
   CHECK(humans > 0);
+  if (model_setting == testing::shipped_laser_model()) CHECK(kept > 0);  // the shipped hysteresis did keep some
 }

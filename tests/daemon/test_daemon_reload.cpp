@@ -1,14 +1,14 @@
 // SIGHUP applies each change by its scope (docs/configuration.md, "Reload"): ugvwatchd as a
 // process, a simulated Hokuyo over TCP, alarms over real UDP.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <csignal>
-
-#include <algorithm>
 #include <map>
 
 #include "daemon_rig.hpp"
 #include "support/child_process.hpp"
 #include "support/config_file.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/replay/laser_replay.hpp"
 
 using namespace ugvwatch;
@@ -110,12 +110,12 @@ TEST_CASE("reload: a live setting changes between two cycles, over the same lase
           "[daemon][process][reload]") {
   RunningDaemon d;
   REQUIRE(d.streaming());
-  const auto before = detections(d.rig.alarms.collect(1000ms));
+  const auto before = detections(d.rig.alarms.collect_at_least(21, 1000ms, 10s));
   REQUIRE(before.size() > 20);
 
   // Only fusion.threshold: nothing is rebuilt, nothing reconnects, not a cycle is lost.
   d.reload({{"fusion", {"threshold = 0.7"}}});
-  const auto across = d.rig.alarms.collect(1500ms);
+  const auto across = d.rig.alarms.collect_at_least(41, 1500ms, 10s);
   REQUIRE(d.daemon.wait_for_stderr("setting(s) applied", 5s));
   CHECK(d.daemon.err().find("reload: fusion.threshold 0.5 -> 0.7 (live)") != std::string::npos);
   const auto stream = detections(across);
@@ -131,10 +131,11 @@ TEST_CASE("reload: a live setting changes between two cycles, over the same lase
     return std::any_of(m.humans.begin(), m.humans.end(), [](const auto& h) { return h.p < 0.9; });
   });
   REQUIRE(below > 0);
-  d.reload({{"fusion", {"threshold = 0.7"}}, {"laser_model", {"threshold = 0.9"}}});
+  // keep_threshold with it: a cluster the hysteresis keeps needs 0.9 too (docs/laser.md).
+  d.reload({{"fusion", {"threshold = 0.7"}}, {"laser_model", {"threshold = 0.9", "keep_threshold = 0.9"}}});
   REQUIRE(d.daemon.wait_for_stderr("reload: laser_model.threshold", 5s));
   d.rig.alarms.collect(200ms);
-  const auto after = detections(d.rig.alarms.collect(1000ms));
+  const auto after = detections(d.rig.alarms.collect_at_least(21, 1000ms, 10s));
   REQUIRE(after.size() > 20);
   for (const auto& m : after) {
     for (const auto& h : m.humans) CHECK(h.p >= 0.9);
@@ -145,14 +146,14 @@ TEST_CASE("reload: a live setting changes between two cycles, over the same lase
   CHECK(d.stop() == 0);
 }
 
-TEST_CASE("reload: a new laser address reconnects the laser alone; new destinations go on numbering",
+TEST_CASE("reload: a new laser address reconnects the laser alone, new destinations go on numbering",
           "[daemon][process][reload]") {
   RunningDaemon d;
   sim::SimulatedSensor other({}, std::make_unique<sim::SceneScanSource>(sim::ScenarioKind::gym_static, 3));
   other.start();
   testing::UdpCollector moved;
   REQUIRE(d.streaming());
-  const auto head = d.rig.alarms.collect(500ms);
+  const auto head = d.rig.alarms.collect_at_least(11, 500ms, 10s);
   REQUIRE(detections(head).size() > 10);
 
   const auto other_address = "127.0.0.1:" + std::to_string(other.port());
@@ -187,7 +188,8 @@ TEST_CASE("reload: a change that cannot be built changes nothing, and the daemon
   d.rig.alarms.collect(500ms);
 
   // A valid file whose model does not exist, with a live change beside it: none of it is applied.
-  const auto missing = (fs::temp_directory_path() / "ugvwatch-no-such-model.txt").string();
+  const testing::TempDir empty;
+  const auto missing = (empty / "no-such-model.txt").string();
   d.reload({{"fusion", {"rule = \"max\""}}, {"laser_model", {"path = \"" + missing + "\""}}});
   REQUIRE(d.daemon.wait_for_stderr("reload failed", 5s));
   CHECK(d.daemon.err().find(missing) != std::string::npos);
@@ -205,7 +207,7 @@ TEST_CASE("reload: a change that cannot be built changes nothing, and the daemon
   CHECK(d.stop() == 0);
 }
 
-TEST_CASE("reload: node.log_level applies at once; pipeline settings wait for a restart",
+TEST_CASE("reload: node.log_level applies at once, pipeline settings wait for a restart",
           "[daemon][process][reload]") {
   RunningDaemon d;
   REQUIRE(d.streaming());
@@ -215,20 +217,20 @@ TEST_CASE("reload: node.log_level applies at once; pipeline settings wait for a 
   d.reload({{"node", {"log_level = \"warning\""}}, {"pipeline", {"scan_queue = 32"}}});
   REQUIRE(d.daemon.wait_for_stderr("pipeline.scan_queue cannot change while ugvwatchd runs", 5s));
   CHECK(d.daemon.err().find("reload: pipeline.scan_queue 64 -> 32") == std::string::npos);
-  CHECK(detections(d.rig.alarms.collect(500ms)).size() > 10);
+  CHECK(detections(d.rig.alarms.collect_at_least(11, 500ms, 10s)).size() > 10);
   CHECK(occurrences(d.daemon.err(), "starting handshake") == 1);
   CHECK(d.stop() == 0);
 }
 
 TEST_CASE("reload: a recording started by SIGHUP holds the laser's conversation from its handshake",
           "[daemon][process][reload]") {
-  const auto dir = fs::temp_directory_path() / ("ugvwatch-reload-rec-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const testing::TempDir tmp;
+  const auto dir = tmp / "recording";
   RunningDaemon d;
   REQUIRE(d.streaming());
   d.reload({{"record", {"directory = \"" + dir.string() + "\""}}});
   REQUIRE(d.daemon.wait_for_stderr("setting(s) applied", 5s));
-  CHECK(detections(d.rig.alarms.collect(1500ms)).size() > 20);
+  CHECK(detections(d.rig.alarms.collect_at_least(21, 1500ms, 10s)).size() > 20);
   REQUIRE(d.stop() == 0);
 
   CHECK(d.rig.sensor.counters().connections == 2);
@@ -237,5 +239,4 @@ TEST_CASE("reload: a recording started by SIGHUP holds the laser's conversation 
   std::size_t scans = 0;
   replay.value().run(0.0, [&](const Scan&) { ++scans; }, [] { return true; });
   CHECK(scans > 20);
-  fs::remove_all(dir);
 }

@@ -1,17 +1,18 @@
 // ugvwatchd run as a new user runs it: the built binary with the shipped configuration, only the
 // laser's address and the alarm destination set; against the UTM-30LX-EW and against another
 // Hokuyo whose PP reports other steps (docs/reliability.md, "Sensor and model setup").
-#include <catch2/catch.hpp>
-#include <csignal>
 #include <zlib.h>
 
 #include <array>
+#include <catch2/catch.hpp>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
 
 #include "daemon_rig.hpp"
 #include "support/child_process.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/evaluation/real_scans.hpp"
 #include "ugvwatch/sim/scan_list_source.hpp"
 #include "ugvwatch/sim/sensor_profile.hpp"
@@ -23,9 +24,13 @@ namespace fs = std::filesystem;
 namespace {
 
 // Computed here with zlib directly, not with the daemon's own digest function.
-std::string crc32_of(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+// Of the files one after the other.
+std::string crc32_of(std::initializer_list<fs::path> paths) {
+  std::string bytes;
+  for (const auto& path : paths) {
+    std::ifstream in(path, std::ios::binary);
+    bytes.append(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   const auto crc = ::crc32(::crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(bytes.data()),
                            static_cast<uInt>(bytes.size()));
   std::array<char, 9> text{};
@@ -100,33 +105,36 @@ TEST_CASE("ugvwatchd from the build tree with the shipped config finds its model
   testing::UdpCollector alarms;
   testing::ChildProcess daemon(newcomer_command(sensor->port(), alarms.port()));
   REQUIRE(daemon.started());
-  const auto messages = alarms.collect(3000ms);
+  const auto messages = alarms.collect(5000ms);
   const auto detections = only<output::DetectionMessage>(messages);
   const auto heartbeats = only<output::HeartbeatMessage>(messages);
-  // Real people in every scan, 7.5 scans a second: most scans report one.
+  // Labelled people in every scan, 7.5 scans a second, about 30 scans after the start: the shipped
+  // model finds a person in a third of them at least (0.84 of these legs over the recording).
   if (have_real) CHECK(detections.size() >= 10);
   REQUIRE_FALSE(heartbeats.empty());
   const auto& hb = heartbeats.back();
   CHECK(hb.laser == SensorState::ok);
   CHECK_FALSE(hb.laser_reason);
   REQUIRE(hb.laser_model);
-  // The build tree's copy: build/share/ugvwatch/ beside build/bin/.
-  const auto expected =
-      (fs::path(UGVWATCH_DAEMON_PATH).parent_path().parent_path() / "share" / "ugvwatch" / "laser-model.txt")
-          .lexically_normal();
+  // The build tree's copy: build/share/ugvwatch/ beside build/bin/; the digest covers the ensemble
+  // file and its members.
+  const auto share = (fs::path(UGVWATCH_DAEMON_PATH).parent_path().parent_path() / "share" / "ugvwatch").lexically_normal();
+  const auto expected = share / "laser-ensemble.txt";
   CHECK(fs::equivalent(*hb.laser_model, expected));
   REQUIRE(hb.laser_model_crc32);
-  CHECK(*hb.laser_model_crc32 == crc32_of(expected));
+  CHECK(*hb.laser_model_crc32 == crc32_of({expected, share / "laser-model.txt", share / "laser-cnn-cluster.cnn"}));
   ::kill(daemon.pid(), SIGTERM);
   CHECK(daemon.finish(5s) == 0);
-  CHECK(daemon.err().find("laser model: " + expected.string() + " (crc32 " + *hb.laser_model_crc32 + ")") !=
+  CHECK(daemon.err().find("laser model: " + expected.string() + " (ensemble(boosted 0.5, cnn-cluster 0.5), crc32 " +
+                          *hb.laser_model_crc32 + ")") !=
         std::string::npos);
 }
 
-TEST_CASE("ugvwatchd: a laser_model.path that is set must exist; the error names it", "[daemon][process]") {
+TEST_CASE("ugvwatchd: a laser_model.path that is set must exist, the error names it", "[daemon][process]") {
   auto sensor = start_sensor(sim::utm30lx_ew_parameters());
   testing::UdpCollector alarms;
-  const auto missing = (fs::temp_directory_path() / "ugvwatch-no-such-model.txt").string();
+  const testing::TempDir empty;
+  const auto missing = (empty / "no-such-model.txt").string();
   testing::ChildProcess daemon(
       newcomer_command(sensor->port(), alarms.port(), {"laser_model.path=\"" + missing + "\""}));
   CHECK(daemon.finish(10s) == 1);

@@ -3,7 +3,7 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 
-#include "temp_dir.hpp"
+#include "support/temp_dir.hpp"
 #include "ugvwatch/evaluation/fusion_dataset.hpp"
 #include "ugvwatch/evaluation/fusion_evaluation.hpp"
 #include "ugvwatch/evaluation/fusion_report.hpp"
@@ -16,6 +16,9 @@
 #include "ugvwatch/sim/scene_camera.hpp"
 #include "ugvwatch/sim/scene_simulator.hpp"
 #include "ugvwatch/wiring/laser_options.hpp"
+#include "ugvwatch/wiring/vision_options.hpp"
+
+using ugvwatch::testing::TempDir;
 
 namespace ev = ugvwatch::evaluation;
 using namespace ugvwatch;
@@ -36,7 +39,7 @@ ev::FusionSetup setup(std::size_t threads) {
   s.segmentation = wiring::segmentation_params(defaults.segmentation);
   s.calibration = defaults.calibration;
   s.frame_size = {defaults.camera.width, defaults.camera.height};
-  s.vision = vision::VisionOptions::from_settings(defaults.vision);
+  s.vision = wiring::vision_options(defaults.vision);
   s.sprites = sprites();
   s.threads = threads;
   return s;

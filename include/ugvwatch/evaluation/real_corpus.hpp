@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,6 +25,7 @@
 #include "ugvwatch/evaluation/static_clutter.hpp"
 #include "ugvwatch/laser/context_features.hpp"
 #include "ugvwatch/laser/features.hpp"
+#include "ugvwatch/laser/laser_detector.hpp"
 #include "ugvwatch/laser/model.hpp"
 #include "ugvwatch/laser/segmentation.hpp"
 
@@ -47,6 +49,7 @@ struct RealCorpusScan {
   double t_s = 0.0;
   std::vector<RealClusterSample> clusters;
   std::vector<laser::Point2> legs;  // labelled legs (recordings with people)
+  Scan scan;                        // the readings, with RealCorpusOptions::keep_scans only
 };
 
 struct RealCorpusRecording {
@@ -57,11 +60,19 @@ struct RealCorpusRecording {
   std::size_t left_out = 0;      // clusters outside the arc left out (they move or are rare)
 };
 
+// Sees every cluster as it is labelled, with the scan it came from and its recording's name.
+using RealClusterObserver = std::function<void(const std::string& recording, std::size_t block, const Scan& scan,
+                                               const laser::Cluster& cluster, const RealClusterSample& sample)>;
+
 struct RealCorpusOptions {
   std::size_t blocks = 4;
+  RealClusterObserver observe;  // optional
   LabelRegion arc = people_only_arc();
   double match_radius_m = kDefaultMatchRadiusM;
   StaticClutterParams statics;
+  // Keep every scan's readings (RealCorpusScan::scan), for classifiers that score a scan as a whole
+  // (the cutout networks, ensembles) rather than the clusters' features.
+  bool keep_scans = false;
 };
 
 struct RealCorpus {
@@ -104,6 +115,9 @@ struct ScanLevelScores {
   std::size_t empty_scans = 0;
   std::vector<double> arc_negative_p;  // non-person clusters in the arc of the people recordings
   std::size_t people_scans = 0;
+  // Every labelled cluster (people: +1, not people: -1), for the calibration of P_laser.
+  std::vector<double> labelled_p;
+  std::vector<int> labels;
 
   void append(const ScanLevelScores& other);
   [[nodiscard]] std::size_t legs_found(double threshold) const;    // legs with a cluster at p >= threshold
@@ -119,5 +133,10 @@ struct ScanLevelScores {
 
 [[nodiscard]] ScanLevelScores score_corpus(const RealCorpus& corpus, const BlockFilter& blocks,
                                            const laser::Model& model);
+// The same with any classifier, run on the scans as the daemon runs it: needs a corpus loaded with
+// keep_scans and a detector with the corpus' segmentation. Throws std::invalid_argument otherwise
+// (scans not kept, or the detector's clusters are not the corpus').
+[[nodiscard]] ScanLevelScores score_corpus(const RealCorpus& corpus, const BlockFilter& blocks,
+                                           laser::LaserDetector& detector);
 
 }  // namespace ugvwatch::evaluation

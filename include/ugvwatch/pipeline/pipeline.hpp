@@ -28,12 +28,16 @@
 #include <vector>
 
 #include "ugvwatch/common/sensor_state.hpp"
-#include "ugvwatch/config/config.hpp"
 #include "ugvwatch/frame.hpp"
+#include "ugvwatch/fusion/fusion_rule.hpp"
 #include "ugvwatch/laser/laser_detector.hpp"
+#include "ugvwatch/pipeline/alarm_confirmation.hpp"
+#include "ugvwatch/pipeline/alarm_zone.hpp"
+#include "ugvwatch/pipeline/human_hysteresis.hpp"
 #include "ugvwatch/pipeline/cycle.hpp"
 #include "ugvwatch/pipeline/scan_frame_synchronizer.hpp"
-#include "ugvwatch/pipeline/spsc_pool_queue.hpp"
+#include "ugvwatch/pipeline/shed_policy.hpp"
+#include "ugvwatch/common/spsc_pool_queue.hpp"
 #include "ugvwatch/scan.hpp"
 
 namespace ugvwatch::pipeline {
@@ -48,21 +52,25 @@ struct PipelineOptions {
   std::size_t scan_queue = 64;
   std::size_t frame_queue = 8;
   SyncOptions sync;
-  config::ShedPolicy shed_policy = config::ShedPolicy::drop_oldest;
-  config::FusionRule fusion_rule = config::FusionRule::mean;
+  ShedPolicy shed_policy = ShedPolicy::drop_oldest;
+  fusion::FusionRule fusion_rule = fusion::FusionRule::mean;
   double threshold = 0.5;        // fused P at or above: human (a cluster the camera judged)
   double laser_threshold = 0.5;  // P_laser at or above: human (a cluster the camera did not judge)
-  config::AlarmZone zone;
+  HysteresisOptions laser_hysteresis;  // the laser-judged cluster near a recent human: a lower bar
+  AlarmZone zone;
+  AlarmConfirmationOptions alarm_confirmation;  // default: every human in the zone alarms at once
   int frame_width = 752;   // frames are preallocated at this size
   int frame_height = 480;
 };
 
 // How a cycle's clusters are judged; a reload changes it between two cycles.
 struct DecisionSettings {
-  config::FusionRule fusion_rule = config::FusionRule::mean;
+  fusion::FusionRule fusion_rule = fusion::FusionRule::mean;
   double threshold = 0.5;
   double laser_threshold = 0.5;
-  config::AlarmZone zone;
+  HysteresisOptions laser_hysteresis;
+  AlarmZone zone;
+  AlarmConfirmationOptions alarm_confirmation;
 };
 
 // What a reload changes in a running pipeline. Its thread applies all of it at once, between two
@@ -149,9 +157,9 @@ class Pipeline {
   std::unique_ptr<CameraStage> camera_;
   CycleSink& sink_;
 
-  Wakeup wakeup_;
-  SpscPoolQueue<Scan> scans_;
-  SpscPoolQueue<Frame> frames_;
+  common::Wakeup wakeup_;
+  common::SpscPoolQueue<Scan> scans_;
+  common::SpscPoolQueue<Frame> frames_;
   ScanFrameSynchronizer sync_;
 
   std::thread thread_;
@@ -168,6 +176,9 @@ class Pipeline {
   std::vector<laser::LaserDetection> detections_;
   std::vector<std::optional<double>> p_camera_;
   CycleResult result_;
+  HumanHysteresis laser_hysteresis_;
+  AlarmConfirmation alarm_confirmation_;
+  std::vector<SeenHuman> seen_humans_;  // this cycle's humans, for the hysteresis and the confirmation
   std::size_t backlog_left_ = 0;  // laser_only / drop_newest: scans of the current backlog
   std::function<void()> before_cycle_;
 

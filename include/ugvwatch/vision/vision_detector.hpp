@@ -8,24 +8,20 @@
 #include <span>
 #include <vector>
 
-#include "ugvwatch/config/config.hpp"
 #include "ugvwatch/laser/cluster.hpp"
 #include "ugvwatch/vision/adaptive_roi.hpp"
 #include "ugvwatch/vision/hog_classifier.hpp"
 #include "ugvwatch/vision/projection.hpp"
 #include "ugvwatch/vision/roi.hpp"
+#include "ugvwatch/vision/roi_method.hpp"
 
 namespace ugvwatch::vision {
 
 struct VisionOptions {
-  config::RoiMethod method = config::RoiMethod::adaptive;
+  RoiMethod method = RoiMethod::adaptive;
   MetricSize fixed_window = fixed_window_size;
   AdaptiveParams adaptive;
   ProjectionLimits limits;
-
-  // The [vision] settings; throws std::invalid_argument naming the key this module cannot honour
-  // (a window other than 128 x 64, a stride not a multiple of 8, ...).
-  [[nodiscard]] static VisionOptions from_settings(const config::VisionSettings& settings);
 };
 
 struct ClusterVision {
@@ -52,6 +48,14 @@ class VisionDetector {
   [[nodiscard]] ClusterVision classify(const cv::Mat& frame, const laser::Cluster& cluster,
                                        RoiWorkspace& workspace) const;
 
+  // classify() in its two halves. locate(): the projection and the region, which need no frame;
+  // `seen()` then means a region is to be classified. classify_region(): the region's pixels
+  // classified (visibility may still become cut_by_border or too_far). The result of the second
+  // depends on nothing but the frame's pixels and `out.roi`, so a caller may keep it for another
+  // cluster of the same frame with the same region.
+  [[nodiscard]] ClusterVision locate(const laser::Cluster& cluster) const;
+  void classify_region(const cv::Mat& frame, ClusterVision& out, RoiWorkspace& workspace) const;
+
   // All clusters of a scan, in order, into `out` (its storage is reused).
   void classify_all(const cv::Mat& frame, std::span<const laser::Cluster> clusters,
                     std::vector<ClusterVision>& out, RoiWorkspace& workspace) const;
@@ -66,6 +70,7 @@ class VisionDetector {
 
  private:
   VisionDetector(CameraModel camera, std::shared_ptr<const HogClassifier> classifier, VisionOptions options);
+  void check_frame(const cv::Mat& frame) const;
 
   CameraModel camera_;
   VisionOptions options_;
