@@ -228,8 +228,8 @@ std::optional<ev::SiteNegatives> load_site_negatives(const std::string& dir, con
   const std::size_t step = std::max<std::size_t>(1, all.size() / kSiteScans);
   for (std::size_t i = 0; i < mined.negatives.size(); ++i) {
     if (mined.negatives.origins()[i].scan % step != 0) continue;
-    kept.negatives.add(mined.negatives.basis(i), mined.negatives.distance_m(i), mined.negatives.context(i), -1,
-                       mined.negatives.origins()[i]);
+    kept.negatives.add(mined.negatives.basis(i), mined.negatives.distance_m(i), mined.negatives.context(i),
+                       -1, mined.negatives.origins()[i]);
   }
   progress(fmt::format("site {}: {} scans, {} clusters: {} fixed clutter ({} kept as negatives, every {} scan), {} "
                        "left out because they moved or were seldom there",
@@ -506,7 +506,10 @@ Runner add_train_laser(CLI::App& app) {
       ->delimiter(',')
       ->check(CLI::Range(256, 8192))
       ->capture_default_str();
-  sub->add_option("--feature-set", o->feature_set, "basis, basis_dist, proposed or proposed_context (proposed + the cluster's context in its scan)")->capture_default_str();
+  sub->add_option(
+         "--feature-set", o->feature_set,
+         "basis, basis_dist, proposed or proposed_context (proposed + the cluster's context in its scan)")
+      ->capture_default_str();
   sub->add_option("--rounds", o->rounds, "boosting rounds T")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();

@@ -100,8 +100,8 @@ std::string ScenarioRun::describe() const {
                      variation.describe());
 }
 
-void LaserDataset::add(const laser::BasisFeatures& basis, double distance_m, const laser::ClusterContext& context,
-                       int label, SampleOrigin origin) {
+void LaserDataset::add(const laser::BasisFeatures& basis, double distance_m,
+                       const laser::ClusterContext& context, int label, SampleOrigin origin) {
   if (label != 1 && label != -1)
     throw std::invalid_argument(fmt::format("laser dataset: label {} is not +1 or -1", label));
   basis_.push_back(basis);

@@ -9,15 +9,18 @@ namespace ugvwatch::laser {
 namespace {
 
 double reading_range_m(const Scan& scan, std::size_t index) {
-  return scan.valid_reading(index) ? static_cast<double>(scan.ranges_mm[index]) * 1e-3 : kInvalidReadingRangeM;
+  return scan.valid_reading(index) ? static_cast<double>(scan.ranges_mm[index]) * 1e-3
+                                   : kInvalidReadingRangeM;
 }
 
 double free_margin(const Scan& scan, const Cluster& c) {
   const std::size_t front = c.indices.front();
   const std::size_t back = c.indices.back();
-  const double before = front > 0 ? reading_range_m(scan, front - 1) - std::hypot(c.first.x, c.first.y) : kMaxFreeMarginM;
-  const double after =
-      back + 1 < scan.ranges_mm.size() ? reading_range_m(scan, back + 1) - std::hypot(c.last.x, c.last.y) : kMaxFreeMarginM;
+  const double before =
+      front > 0 ? reading_range_m(scan, front - 1) - std::hypot(c.first.x, c.first.y) : kMaxFreeMarginM;
+  const double after = back + 1 < scan.ranges_mm.size()
+                           ? reading_range_m(scan, back + 1) - std::hypot(c.last.x, c.last.y)
+                           : kMaxFreeMarginM;
   return std::clamp(std::min(before, after), -kMaxFreeMarginM, kMaxFreeMarginM);
 }
 
@@ -29,10 +32,11 @@ void compute_context_features(const Scan& scan, std::span<const Cluster> cluster
   for (std::size_t i = 0; i < clusters.size(); ++i) {
     const Cluster& c = clusters[i];
     if (c.indices.empty() || c.indices.back() >= scan.ranges_mm.size()) {
-      throw std::invalid_argument("context features: cluster " + std::to_string(i) +
-                                  (c.indices.empty() ? " has no indices"
-                                                     : " has an index outside the scan of " +
-                                                           std::to_string(scan.ranges_mm.size()) + " readings"));
+      throw std::invalid_argument(
+          "context features: cluster " + std::to_string(i) +
+          (c.indices.empty()
+               ? " has no indices"
+               : " has an index outside the scan of " + std::to_string(scan.ranges_mm.size()) + " readings"));
     }
     out[i].free_margin_m = free_margin(scan, c);
     out[i].nearest_cluster_m = kMaxNearestClusterM;

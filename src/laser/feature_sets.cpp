@@ -81,7 +81,8 @@ bool uses_context(FeatureSet set) {
 }
 
 std::optional<FeatureSet> parse_feature_set(std::string_view name) {
-  for (FeatureSet s : {FeatureSet::basis, FeatureSet::basis_dist, FeatureSet::proposed, FeatureSet::proposed_context}) {
+  for (FeatureSet s :
+       {FeatureSet::basis, FeatureSet::basis_dist, FeatureSet::proposed, FeatureSet::proposed_context}) {
     if (name == to_string(s)) return s;
   }
   return std::nullopt;

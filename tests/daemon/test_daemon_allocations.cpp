@@ -3,16 +3,15 @@
 // This binary replaces operator new: while armed, every allocation on any thread of the process is
 // counted, from the scan arriving at the driver to the datagram sent, logging included. Built only
 // without sanitizers, whose runtimes own the allocator.
-#include <execinfo.h>
 #include <arpa/inet.h>
+#include <execinfo.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
-#include <catch2/catch.hpp>
-
 #include <array>
 #include <atomic>
+#include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -204,11 +203,13 @@ void check_no_allocations(std::vector<std::string> extra = {}) {
 
 }  // namespace
 
-TEST_CASE("daemon: 1000 laser-only cycles after warm-up allocate nothing, on any thread", "[daemon][memory]") {
+TEST_CASE("daemon: 1000 laser-only cycles after warm-up allocate nothing, on any thread",
+          "[daemon][memory]") {
   check_no_allocations();
 }
 
-TEST_CASE("daemon: a model that reads the clusters' context allocates nothing per cycle either", "[daemon][memory]") {
+TEST_CASE("daemon: a model that reads the clusters' context allocates nothing per cycle either",
+          "[daemon][memory]") {
   // A small proposed_context model: its trees read both context features and two shape features,
   // so the detector computes the context of every cluster of every scan.
   const auto path = std::filesystem::temp_directory_path() /

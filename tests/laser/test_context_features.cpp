@@ -150,7 +150,8 @@ TEST_CASE("laser: context features reject clusters that do not fit the scan", "[
   Cluster empty;
   CHECK_THROWS_WITH(compute_context_features(scan, std::vector<Cluster>{empty}), Contains("no indices"));
   const Cluster outside = make_cluster({1, 2, 3}, {{1.0, 0.0}, {1.0, 0.01}, {1.0, 0.02}});
-  CHECK_THROWS_WITH(compute_context_features(scan, std::vector<Cluster>{outside}), Contains("outside the scan"));
+  CHECK_THROWS_WITH(compute_context_features(scan, std::vector<Cluster>{outside}),
+                    Contains("outside the scan"));
 }
 
 TEST_CASE("laser: the proposed_context set is proposed, then the two context features", "[laser][context]") {
@@ -188,8 +189,9 @@ TEST_CASE("laser: the proposed_context set is proposed, then the two context fea
   // Without a context the set cannot be computed, rather than computed from made-up values.
   CHECK_THROWS_WITH(compute_features(c, FeatureSet::proposed_context), Contains("context"));
   CHECK_THROWS_WITH(extractor.compute(c, out), Contains("context"));
-  CHECK_THROWS_WITH(expand_features(BasisFeatures{}, 1.0, FeatureSet::proposed_context, used, std::span<double>(out)),
-                    Contains("context"));
+  CHECK_THROWS_WITH(
+      expand_features(BasisFeatures{}, 1.0, FeatureSet::proposed_context, used, std::span<double>(out)),
+      Contains("context"));
   // Feature masks reach past the 64 columns of the widest set before it.
   CHECK(FeatureMask::all(FeatureSet::proposed_context).count() == 65);
 }

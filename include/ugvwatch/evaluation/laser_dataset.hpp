@@ -2,10 +2,9 @@
 // rendered, segmented and labelled with the simulator's ground truth.
 #pragma once
 
-#include <functional>
-
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -67,8 +66,8 @@ class LaserDataset {
  public:
   LaserDataset() = default;
 
-  void add(const laser::BasisFeatures& basis, double distance_m, const laser::ClusterContext& context, int label,
-           SampleOrigin origin);
+  void add(const laser::BasisFeatures& basis, double distance_m, const laser::ClusterContext& context,
+           int label, SampleOrigin origin);
   // Appends every sample of `other`; its run numbers are shifted by `run_offset`.
   void append(const LaserDataset& other, std::uint32_t run_offset = 0);
   void add_scans(std::size_t count) { scans_ += count; }

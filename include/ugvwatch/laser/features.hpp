@@ -51,9 +51,9 @@ inline constexpr double kMaxCircleRadiusM = 1000.0;
                                                    BasisMask wanted = BasisMask{}.set());
 
 enum class FeatureSet : std::uint8_t {
-  basis,       // 13: Table 1
-  basis_dist,  // 14: Table 1 + distance of the centroid from the sensor
-  proposed,    // 63: the paper's section 4.2 set
+  basis,             // 13: Table 1
+  basis_dist,        // 14: Table 1 + distance of the centroid from the sensor
+  proposed,          // 63: the paper's section 4.2 set
   proposed_context,  // 65: proposed + the two context features (context_features.hpp)
 };
 

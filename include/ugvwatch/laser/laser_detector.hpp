@@ -45,8 +45,8 @@ class LaserDetector {
   std::vector<std::optional<FeatureExtractor>> extractors_;  // per member; set for boosted ones
   std::vector<double> mixed_;                                // ensemble: the weighted sum so far
   std::vector<Cluster> clusters_;
-  bool context_ = false;                  // whether a boosted model (or member) reads the context
-  std::vector<ClusterContext> contexts_;  // of clusters_, when the model's set reads the context
+  bool context_ = false;                          // whether a boosted model (or member) reads the context
+  std::vector<ClusterContext> contexts_;          // of clusters_, when the model's set reads the context
   std::vector<LaserDetection> spare_detections_;  // storage of detections a scan had fewer of
   std::size_t prepared_beams_ = 0;                // the scan size the storage was made for
   std::vector<double> features_;
