@@ -105,11 +105,12 @@ TEST_CASE("ugvwatchd from the build tree with the shipped config finds its model
   testing::UdpCollector alarms;
   testing::ChildProcess daemon(newcomer_command(sensor->port(), alarms.port()));
   REQUIRE(daemon.started());
-  const auto messages = alarms.collect(5000ms);
+  const auto messages = alarms.collect(8000ms);
   const auto detections = only<output::DetectionMessage>(messages);
   const auto heartbeats = only<output::HeartbeatMessage>(messages);
-  // Labelled people in every scan, 7.5 scans a second, about 30 scans after the start: the shipped
-  // model finds a person in a third of them at least (0.84 of these legs over the recording).
+  // Labelled people in every scan, 7.5 scans a second, about 55 scans after the start: the shipped
+  // model at its threshold finds the person from about the 25th scan on (0.95 of these legs over
+  // the recording), so in a third of them at least.
   if (have_real) CHECK(detections.size() >= 10);
   REQUIRE_FALSE(heartbeats.empty());
   const auto& hb = heartbeats.back();
@@ -150,13 +151,15 @@ TEST_CASE("ugvwatchd streams from a 1024-step Hokuyo (PP: AMIN 128, AMAX 895) wi
   testing::UdpCollector alarms;
   testing::ChildProcess daemon(newcomer_command(sensor->port(), alarms.port(), {"alarm.send_empty=true"}));
   REQUIRE(daemon.started());
-  const auto messages = alarms.collect(3000ms);
+  const auto messages = alarms.collect(6000ms);
   const auto detections = only<output::DetectionMessage>(messages);
-  // 7.5 Hz for about 3 s, less the start.
-  CHECK(detections.size() >= 12);
+  // 7.5 Hz for about 6 s, less the start.
+  CHECK(detections.size() >= 24);
   std::size_t humans = 0;
   for (const auto& d : detections) humans += d.humans.size();
-  if (have_real) CHECK(humans > 0);  // people in every scan of the recording
+  // People in every scan of the recording; the shipped model, at its threshold, finds the first
+  // of them from about the 25th scan on.
+  if (have_real) CHECK(humans > 0);
   const auto heartbeats = only<output::HeartbeatMessage>(messages);
   REQUIRE_FALSE(heartbeats.empty());
   CHECK(heartbeats.back().laser == SensorState::ok);

@@ -75,7 +75,7 @@ struct LaserModelSettings {
   std::optional<std::string> path;
   // P_laser at or above: human (laser alone). The operating point measured on held-out real
   // recordings (docs/evaluation.md); tools/evaluate --retrain writes it into the shipped file.
-  double threshold = 0.795;
+  double threshold = 0.88;
   // A cluster within keep_radius of a human of the last keep_seconds is a human from P_laser >=
   // keep_threshold on (>= threshold: off); docs/laser.md, "Keeping a person".
   double keep_threshold = 0.3;
