@@ -13,18 +13,7 @@ namespace {
 
 std::string scenario_title(const std::string& scene) {
   const auto kind = sim::scenario_from_string(scene);
-  if (!kind) return scene;
-  switch (*kind) {
-    case sim::ScenarioKind::gym_static:
-      return "Gymnasium, static robot";
-    case sim::ScenarioKind::gym_moving:
-      return "Gymnasium, moving robot";
-    case sim::ScenarioKind::outdoor_moving:
-      return "Outdoors, moving robot";
-    case sim::ScenarioKind::walls_and_cylinders:
-      return "Walls and cylinders";
-  }
-  return scene;
+  return kind ? std::string(sim::title(*kind)) : scene;
 }
 
 Table det_summary_table(const std::string& name,

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "ugvwatch/sim/random.hpp"
+#include "ugvwatch/sim/random_body.hpp"
 #include "ugvwatch/sim/world.hpp"
 
 namespace ugvwatch::evaluation {
@@ -19,30 +20,21 @@ namespace build = sim::build;
 
 constexpr double kPi = std::numbers::pi;
 
-sim::PersonBody random_body(Rng& rng) {
-  sim::PersonBody b;
-  b.height_m = rng.uniform(1.55, 1.95);
-  const double scale = b.height_m / 1.75;
-  b.thigh_radius_m = rng.uniform(0.060, 0.090) * scale;
-  b.knee_radius_m = rng.uniform(0.045, 0.062) * scale;
-  b.calf_radius_m = rng.uniform(0.045, 0.062) * scale;
-  b.hip_half_width_m = rng.uniform(0.08, 0.11) * scale;
-  b.step_length_m = 0.415 * b.height_m * rng.uniform(0.85, 1.1);
-  b.stance_half_spread_m = rng.uniform(0.08, 0.16);
-  const double garment = rng.uniform();
-  if (garment < 0.12) {
-    b.garment = sim::Garment::skirt;
-    b.hem_height_m = rng.uniform(0.40, 0.60);
-  } else if (garment < 0.22) {
-    b.garment = sim::Garment::coat;
-    b.hem_height_m = rng.uniform(0.50, 0.70);
-  }
-  if (b.garment != sim::Garment::none) b.hem_height_m = std::min(b.hem_height_m, b.crotch_height() - 0.05);
-  b.carries_bag = rng.bernoulli(0.2);
-  b.bag_side = rng.bernoulli(0.5) ? 1.0 : -1.0;
-  b.clothing = rng.bernoulli(0.25) ? materials::dark_fabric() : materials::fabric();
-  return b;
-}
+// Wider than the scenarios' ranges, so that the classifier meets more body shapes than it is
+// evaluated on.
+const sim::BodyRanges kTrainingBodies{.height_m = {1.55, 1.95},
+                                      .thigh_radius_m = {0.060, 0.090},
+                                      .knee_radius_m = {0.045, 0.062},
+                                      .calf_radius_m = {0.045, 0.062},
+                                      .hip_half_width_m = {0.08, 0.11},
+                                      .step_factor = {0.85, 1.1},
+                                      .stance_half_spread_m = {0.08, 0.16},
+                                      .skirt_below = 0.12,
+                                      .skirt_hem_m = {0.40, 0.60},
+                                      .coat_below = 0.22,
+                                      .coat_hem_m = {0.50, 0.70},
+                                      .bag_probability = 0.2,
+                                      .dark_clothing_probability = 0.25};
 
 Vec2 random_point(Rng& rng, Box2 area) {
   return {rng.uniform(area.min.x, area.max.x), rng.uniform(area.min.y, area.max.y)};
@@ -52,7 +44,7 @@ void add_person(sim::Scene& scene, Rng& rng, sim::PersonSpec spec) {
   const int id = static_cast<int>(scene.people.size());
   const sim::ObjectId object =
       scene.world.add_object(sim::ObjectKind::person, "person " + std::to_string(id));
-  spec.body = random_body(rng);
+  spec.body = sim::random_body(rng, kTrainingBodies);
   spec.gait_phase0 = rng.uniform();
   spec.sway_phase_rad = rng.uniform(0.0, 2.0 * kPi);
   scene.people.emplace_back(id, object, std::move(spec));

@@ -6,6 +6,7 @@ ugvwatch_add_module(ugvwatch_sim_scene
     scene/material.cpp
     scene/world.cpp
     scene/person.cpp
+    scene/random_body.cpp
     scene/platform.cpp
     scene/sensor_model.cpp
     scene/angular_index.cpp

@@ -17,6 +17,8 @@ enum class ScenarioKind {
 };
 
 std::string_view to_string(ScenarioKind kind);
+// The scene as the reports head it, e.g. "Gymnasium, static robot".
+std::string_view title(ScenarioKind kind);
 // Accepts the names to_string gives; nullopt for anything else.
 std::optional<ScenarioKind> scenario_from_string(std::string_view name);
 

@@ -6,44 +6,20 @@
 #include <string>
 
 #include "ugvwatch/sim/random.hpp"
+#include "ugvwatch/sim/random_body.hpp"
 
 namespace ugvwatch::sim {
 namespace {
 
 constexpr double deg = std::numbers::pi / 180.0;
 
-// Anthropometric proportions and gait (docs/simulator.md): step length about 0.41 of body height,
-// walking speeds 0.9-1.6 m/s, so cadence = speed / step length is 1.3-2.2 steps/s.
-PersonBody random_body(Rng& rng) {
-  PersonBody b;
-  b.height_m = rng.uniform(1.60, 1.90);
-  const double scale = b.height_m / 1.75;
-  b.thigh_radius_m = rng.uniform(0.065, 0.085) * scale;
-  b.knee_radius_m = rng.uniform(0.048, 0.060) * scale;
-  b.calf_radius_m = rng.uniform(0.050, 0.060) * scale;
-  b.hip_half_width_m = rng.uniform(0.08, 0.10) * scale;
-  b.step_length_m = 0.415 * b.height_m * rng.uniform(0.92, 1.08);
-  b.stance_half_spread_m = rng.uniform(0.10, 0.15);
-  const double garment = rng.uniform();
-  if (garment < 0.15) {
-    b.garment = Garment::skirt;
-    b.hem_height_m = rng.uniform(0.45, 0.60);
-  } else if (garment < 0.25) {
-    b.garment = Garment::coat;
-    b.hem_height_m = rng.uniform(0.55, 0.70);
-  }
-  if (b.garment != Garment::none) b.hem_height_m = std::min(b.hem_height_m, b.crotch_height() - 0.05);
-  b.carries_bag = rng.bernoulli(0.2);
-  b.bag_side = rng.bernoulli(0.5) ? 1.0 : -1.0;
-  b.clothing = rng.bernoulli(0.2) ? materials::dark_fabric() : materials::fabric();
-  return b;
-}
-
 Vec2 random_point(Rng& rng, Box2 area) {
   return {rng.uniform(area.min.x, area.max.x), rng.uniform(area.min.y, area.max.y)};
 }
 
-// A closed walk through random points of the area, at one speed with occasional stops.
+// A closed walk through random points of the area, at one speed with occasional stops. Walking
+// speeds 0.9-1.6 m/s with a step length of about 0.41 of body height (random_body.hpp) make a
+// cadence of 1.3-2.2 steps/s (docs/simulator.md).
 std::vector<Waypoint> random_loop(Rng& rng, Box2 area, int points, double pause_probability) {
   std::vector<Waypoint> route;
   const double speed = rng.uniform(0.9, 1.6);
@@ -284,6 +260,20 @@ std::string_view to_string(ScenarioKind kind) {
       return "gym_moving";
     case ScenarioKind::outdoor_moving:
       return "outdoor_moving";
+  }
+  return "unknown";
+}
+
+std::string_view title(ScenarioKind kind) {
+  switch (kind) {
+    case ScenarioKind::walls_and_cylinders:
+      return "Walls and cylinders";
+    case ScenarioKind::gym_static:
+      return "Gymnasium, static robot";
+    case ScenarioKind::gym_moving:
+      return "Gymnasium, moving robot";
+    case ScenarioKind::outdoor_moving:
+      return "Outdoors, moving robot";
   }
   return "unknown";
 }
