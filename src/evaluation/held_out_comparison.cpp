@@ -240,6 +240,7 @@ std::vector<ClassifierComparison> compare_held_out(const HeldOutComparisonPlan& 
     const auto all = r.pooled();
     if (!all.labelled_p.empty())
       r.held_out_ece = expected_calibration_error(reliability_bins(all.labelled_p, all.labels, 10));
+    if (densest != nullptr) r.densest_clusters = densest->clusters.size();
     if (plan.timing_repeats > 0 && densest != nullptr) {
       auto detector = detector_of(classifier.all.value_or(classifier.per_block[0]), plan.segmentation);
       r.ms_per_scan = ms_per_scan(detector, densest->scan, plan.timing_repeats);
@@ -259,10 +260,7 @@ void add_held_out_comparison(Report& report, const std::filesystem::path& out_di
                              const HeldOutComparisonPlan& plan,
                              const std::vector<ClassifierComparison>& results) {
   report.heading(2, "Classifiers side by side, held-out real blocks");
-  const std::size_t densest_clusters = [&] {
-    const RealCorpusScan* d = plan.corpus ? densest_scan(*plan.corpus) : nullptr;
-    return d ? d->clusters.size() : 0;
-  }();
+  const std::size_t densest_clusters = results.empty() ? 0 : results[0].densest_clusters;
 
   Table side;
   side.name = "held_out_side_by_side";
@@ -281,21 +279,15 @@ void add_held_out_comparison(Report& report, const std::filesystem::path& out_di
   const auto legs = results.empty() || results[0].points.empty() ? 0 : results[0].points[0].legs;
   const auto scans = results.empty() || results[0].points.empty() ? 0 : results[0].points[0].empty_scans;
   side.note = fmt::format(
-      "Block k of every real recording ({} blocks, contiguous in time) is scored by the classifier's model "
-      "trained "
-      "without it (block-k.* of its directory), run on whole scans as the daemon runs it; its threshold is "
-      "the lowest "
-      "at which the other blocks' held-out scores give at most the column's false humans per empty-room "
-      "scan. Cells: "
-      "legs found (of {}) and, in brackets, false humans per empty-room scan (of {}) at those thresholds. A "
-      "leg is found "
-      "when a cluster with P_laser >= threshold has its centroid within {:.1f} m of it; scan by scan, "
-      "without the "
-      "daemon's hysteresis. ECE: expected calibration error of P_laser over the labelled clusters of the "
-      "held-out "
-      "blocks (10 bins). Laser stage: CPU time of one core per scan (segmentation, scoring, probability), "
-      "median of "
-      "five batches, with the model for all blocks where there is one.",
+      "Block k of every real recording ({} blocks, contiguous in time) is scored by the classifier's "
+      "model trained without it (block-k.* of its directory), run on whole scans as the daemon runs it; "
+      "its threshold is the lowest at which the other blocks' held-out scores give at most the column's "
+      "false humans per empty-room scan. Cells: legs found (of {}) and, in brackets, false humans per "
+      "empty-room scan (of {}) at those thresholds. A leg is found when a cluster with P_laser >= "
+      "threshold has its centroid within {:.1f} m of it; scan by scan, without the daemon's hysteresis. "
+      "ECE: expected calibration error of P_laser over the labelled clusters of the held-out blocks "
+      "(10 bins). Laser stage: CPU time of one core per scan (segmentation, scoring, probability), "
+      "median of five batches, with the model for all blocks where there is one.",
       plan.corpus ? plan.corpus->blocks : 0, legs, scans, kFoundRadiusM);
   report.table(side);
 

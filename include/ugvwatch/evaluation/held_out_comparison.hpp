@@ -56,6 +56,7 @@ struct ClassifierComparison {
   std::vector<HeldOutOperatingPoint> points;  // one per target
   double held_out_ece = 0.0;                  // labelled clusters of the held-out blocks, pooled
   std::optional<double> ms_per_scan;          // laser stage on the densest real scan, one core
+  std::size_t densest_clusters = 0;           // that scan's clusters
   std::vector<ScanLevelScores> simulated;     // per simulated run: person clusters, other clusters
   [[nodiscard]] ScanLevelScores pooled() const;
 };
