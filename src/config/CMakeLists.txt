@@ -7,7 +7,6 @@ ugvwatch_add_module(ugvwatch_config
     errors.cpp
     load.cpp
     overrides.cpp
-    result.cpp
     schema.cpp
     to_toml.cpp
     toml_text.cpp

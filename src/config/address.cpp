@@ -10,8 +10,8 @@
 namespace ugvwatch::config {
 namespace {
 
-ConfigError problem(std::string message) {
-  return ConfigError{"", "", std::move(message)};
+Error problem(std::string message) {
+  return Error{"", "", std::move(message)};
 }
 
 std::string quoted(std::string_view text) {

@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "ugvwatch/config/result.hpp"
+#include "ugvwatch/common/result.hpp"
 
 namespace ugvwatch::config::detail {
 
@@ -23,15 +23,15 @@ class ErrorList {
   void add(const toml::source_region& region, std::string key, std::string message);
   void add_unlocated(std::string key, std::string message);
   // An error that already carries its place (from apply_override); kept after the file's errors.
-  void add_placed(ConfigError error);
+  void add_placed(Error error);
 
   [[nodiscard]] bool empty() const { return entries_.empty(); }
-  [[nodiscard]] std::vector<ConfigError> take();
+  [[nodiscard]] std::vector<Error> take();
 
  private:
   struct Entry {
     int order;  // line in the file; overrides and unlocated errors after every line
-    ConfigError error;
+    Error error;
   };
   std::string source_name_;
   std::vector<Entry> entries_;

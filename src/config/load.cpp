@@ -98,8 +98,7 @@ Result<Config> parse_config(std::string_view toml_text, std::string_view source_
   try {
     return parse_checked(toml_text, source_name, overrides);
   } catch (const std::exception& error) {  // e.g. std::bad_alloc: the API promises no exceptions
-    return std::vector{
-        ConfigError{std::string(source_name), "", std::string("cannot load: ") + error.what()}};
+    return std::vector{Error{std::string(source_name), "", std::string("cannot load: ") + error.what()}};
   }
 }
 
@@ -107,13 +106,12 @@ Result<Config> load_config(const std::filesystem::path& path, std::span<const st
   const auto name = path.string();
   std::error_code status_error;
   if (std::filesystem::is_directory(path, status_error))
-    return std::vector{ConfigError{name, "", "cannot read: is a directory"}};
+    return std::vector{Error{name, "", "cannot read: is a directory"}};
   std::ifstream file(path, std::ios::binary);
-  if (!file) return std::vector{ConfigError{name, "", std::string("cannot read: ") + std::strerror(errno)}};
+  if (!file) return std::vector{Error{name, "", std::string("cannot read: ") + std::strerror(errno)}};
   std::ostringstream content;
   content << file.rdbuf();
-  if (file.bad())
-    return std::vector{ConfigError{name, "", std::string("cannot read: ") + std::strerror(errno)}};
+  if (file.bad()) return std::vector{Error{name, "", std::string("cannot read: ") + std::strerror(errno)}};
   return parse_config(content.str(), name, overrides);
 }
 

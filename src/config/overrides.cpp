@@ -43,10 +43,9 @@ bool looks_like_bare_word(std::string_view value) {
   return std::isalpha(static_cast<unsigned char>(first)) != 0 || first == '/' || first == '.';
 }
 
-std::vector<ConfigError> apply_checked(toml::table& table, std::string_view assignment) {
+std::vector<Error> apply_checked(toml::table& table, std::string_view assignment) {
   const auto fail = [](std::string_view key, std::string message) {
-    return std::vector{
-        ConfigError{std::string(detail::override_source), std::string(key), std::move(message)}};
+    return std::vector{Error{std::string(detail::override_source), std::string(key), std::move(message)}};
   };
   const auto equals = assignment.find('=');
   if (equals == std::string_view::npos)
@@ -97,11 +96,11 @@ std::vector<ConfigError> apply_checked(toml::table& table, std::string_view assi
 
 }  // namespace
 
-std::vector<ConfigError> apply_override(toml::table& table, std::string_view assignment) {
+std::vector<Error> apply_override(toml::table& table, std::string_view assignment) {
   try {
     return apply_checked(table, assignment);
   } catch (const std::exception& error) {  // e.g. std::bad_alloc: the API promises no exceptions
-    return {ConfigError{std::string(detail::override_source), std::string(assignment), error.what()}};
+    return {Error{std::string(detail::override_source), std::string(assignment), error.what()}};
   }
 }
 

@@ -8,7 +8,7 @@ using ugvwatch::config::testing::line_of;
 
 namespace {
 
-Result<Config> with_overrides(const std::string& text, std::vector<std::string> overrides) {
+ugvwatch::Result<Config> with_overrides(const std::string& text, std::vector<std::string> overrides) {
   return parse_config(text, "ugvwatch.toml", overrides);
 }
 

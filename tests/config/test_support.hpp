@@ -6,8 +6,8 @@
 #include <string>
 #include <string_view>
 
+#include "ugvwatch/common/result.hpp"
 #include "ugvwatch/config/load.hpp"
-#include "ugvwatch/config/result.hpp"
 
 namespace ugvwatch::config::testing {
 
@@ -27,7 +27,7 @@ inline std::string where(std::string_view file, int line) {
 }
 
 // The single error of loading `text` as "ugvwatch.toml" (the test fails if there is not exactly one).
-inline ConfigError only_error(const std::string& text) {
+inline Error only_error(const std::string& text) {
   const auto result = parse_config(text, "ugvwatch.toml");
   REQUIRE_FALSE(result.ok());
   INFO(result.error_text());

@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "ugvwatch/config/result.hpp"
+#include "ugvwatch/common/result.hpp"
 
 namespace ugvwatch::config {
 

@@ -1,5 +1,5 @@
 // Reading a configuration: TOML text (or a file) plus command-line overrides, validated as a
-// whole. Nothing throws; every problem comes back as a ConfigError naming the key and the line.
+// whole. Nothing throws; every problem comes back as an Error naming the key and the line.
 #pragma once
 
 #include <filesystem>
@@ -7,8 +7,8 @@
 #include <string>
 #include <string_view>
 
+#include "ugvwatch/common/result.hpp"
 #include "ugvwatch/config/config.hpp"
-#include "ugvwatch/config/result.hpp"
 
 namespace ugvwatch::config {
 

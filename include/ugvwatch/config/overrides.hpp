@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-#include "ugvwatch/config/result.hpp"
+#include "ugvwatch/common/result.hpp"
 
 namespace ugvwatch::config {
 
@@ -15,6 +15,6 @@ namespace ugvwatch::config {
 // `table` at the dotted key, replacing what was there. Only the syntax is checked here (one key,
 // a TOML value, no table in the way); whether the key exists and the value fits is decided by the
 // validation that follows, whose errors then say `--set <key>`. Returns the errors; empty on success.
-[[nodiscard]] std::vector<ConfigError> apply_override(toml::table& table, std::string_view assignment);
+[[nodiscard]] std::vector<Error> apply_override(toml::table& table, std::string_view assignment);
 
 }  // namespace ugvwatch::config

@@ -4,8 +4,8 @@
 #pragma once
 
 #include <string>
-#include <utility>
-#include <variant>
+
+#include "ugvwatch/common/result.hpp"
 
 namespace ugvwatch::output {
 
@@ -14,27 +14,6 @@ struct Error {
 };
 
 template <typename T, typename E = Error>
-class [[nodiscard]] Result {
- public:
-  Result(T value) : state_(std::move(value)) {}  // NOLINT(google-explicit-constructor): reads as return
-  Result(E error) : state_(std::move(error)) {}  // NOLINT(google-explicit-constructor)
-
-  [[nodiscard]] bool ok() const { return state_.index() == 0; }
-  explicit operator bool() const { return ok(); }
-
-  // value() only when ok(), error() only when !ok().
-  [[nodiscard]] T& value() & { return std::get<0>(state_); }
-  [[nodiscard]] const T& value() const& { return std::get<0>(state_); }
-  [[nodiscard]] T&& value() && { return std::get<0>(std::move(state_)); }
-  [[nodiscard]] const E& error() const { return std::get<1>(state_); }
-
-  T& operator*() & { return value(); }
-  const T& operator*() const& { return value(); }
-  T* operator->() { return &value(); }
-  const T* operator->() const { return &value(); }
-
- private:
-  std::variant<T, E> state_;
-};
+using Result = ugvwatch::Result<T, E>;
 
 }  // namespace ugvwatch::output

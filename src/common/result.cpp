@@ -1,8 +1,8 @@
-#include "ugvwatch/config/result.hpp"
+#include "ugvwatch/common/result.hpp"
 
-namespace ugvwatch::config {
+namespace ugvwatch {
 
-std::string ConfigError::to_string() const {
+std::string Error::to_string() const {
   std::string text = where;
   // "--set fusion.rule: ..." reads as the command line it names; "file:line: key: ..." as a compiler's.
   const bool override_place = where == "--set";
@@ -11,7 +11,7 @@ std::string ConfigError::to_string() const {
   return text;
 }
 
-std::string to_string(const std::vector<ConfigError>& errors) {
+std::string to_string(const std::vector<Error>& errors) {
   std::string text;
   for (const auto& error : errors) {
     if (!text.empty()) text += '\n';
@@ -20,4 +20,4 @@ std::string to_string(const std::vector<ConfigError>& errors) {
   return text;
 }
 
-}  // namespace ugvwatch::config
+}  // namespace ugvwatch
