@@ -41,15 +41,15 @@ std::unique_ptr<Camera> make_threaded_camera(std::unique_ptr<CameraBackend> back
   return std::make_unique<ThreadedCamera>(std::move(backend), std::move(callbacks), stale_after, timing);
 }
 
-CameraOrError make_camera(const CameraOptions& settings, CameraCallbacks callbacks,
-                          const CameraTiming& timing) {
-  if (settings.backend == BackendKind::none) return {};
+Result<std::unique_ptr<Camera>> make_camera(const CameraOptions& settings, CameraCallbacks callbacks,
+                                            const CameraTiming& timing) {
+  if (settings.backend == BackendKind::none) return std::unique_ptr<Camera>();
   if (settings.backend == BackendKind::replay) {
-    return {
-        nullptr,
-        "camera backend 'replay' is not a live camera: its frames come from the recording (make_recorded_camera)"};
+    return error_message(
+        "camera backend 'replay' is not a live camera: its frames come from the recording "
+        "(make_recorded_camera)");
   }
-  if (auto problem = settings_problem(settings); !problem.empty()) return {nullptr, problem};
+  if (auto problem = settings_problem(settings); !problem.empty()) return error_message(std::move(problem));
 
   std::unique_ptr<CameraBackend> backend;
   switch (settings.backend) {
@@ -64,11 +64,10 @@ CameraOrError make_camera(const CameraOptions& settings, CameraCallbacks callbac
       break;
     case BackendKind::replay:
     case BackendKind::none:
-      return {};
+      return std::unique_ptr<Camera>();
   }
-  return {make_threaded_camera(std::move(backend), std::move(callbacks),
-                               std::chrono::milliseconds(settings.stale_timeout_ms), timing),
-          {}};
+  return make_threaded_camera(std::move(backend), std::move(callbacks),
+                              std::chrono::milliseconds(settings.stale_timeout_ms), timing);
 }
 
 }  // namespace ugvwatch::camera

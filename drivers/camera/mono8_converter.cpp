@@ -92,10 +92,10 @@ void take_every(const SourceImage& in, std::size_t step, std::size_t offset, Fra
 
 }  // namespace
 
-std::optional<std::string> Mono8Converter::convert(const SourceImage& in, Frame& out) {
+Status Mono8Converter::convert(const SourceImage& in, Frame& out) {
   if (in.width <= 0 || in.height <= 0) {
-    return fmt::format("{} frame of size {}x{}: width and height must be positive", to_string(in.format),
-                       in.width, in.height);
+    return error_message(fmt::format("{} frame of size {}x{}: width and height must be positive",
+                                     to_string(in.format), in.width, in.height));
   }
   const auto width = static_cast<std::size_t>(in.width);
   const auto height = static_cast<std::size_t>(in.height);
@@ -105,7 +105,7 @@ std::optional<std::string> Mono8Converter::convert(const SourceImage& in, Frame&
   out.pixels.resize(width * height);
 
   if (in.format == SourceFormat::mjpeg) {
-    if (in.bytes.empty()) return std::string("MJPEG frame with no data");
+    if (in.bytes.empty()) return error_message(std::string("MJPEG frame with no data"));
     const cv::Mat encoded(1, static_cast<int>(in.bytes.size()), CV_8UC1,
                           const_cast<std::uint8_t*>(in.bytes.data()));
     // OpenCV leaves the target untouched when it cannot even read the header, so an old image
@@ -114,32 +114,35 @@ std::optional<std::string> Mono8Converter::convert(const SourceImage& in, Frame&
     try {
       cv::imdecode(encoded, cv::IMREAD_GRAYSCALE, &decoded_);
     } catch (const cv::Exception& e) {
-      return fmt::format("MJPEG frame of {} bytes could not be decoded: {}", in.bytes.size(), e.what());
+      return error_message(
+          fmt::format("MJPEG frame of {} bytes could not be decoded: {}", in.bytes.size(), e.what()));
     }
-    if (decoded_.empty()) return fmt::format("MJPEG frame of {} bytes could not be decoded", in.bytes.size());
+    if (decoded_.empty())
+      return error_message(fmt::format("MJPEG frame of {} bytes could not be decoded", in.bytes.size()));
     if (decoded_.cols != in.width || decoded_.rows != in.height) {
-      return fmt::format("MJPEG frame decodes to {}x{}, but the stream is {}x{}", decoded_.cols,
-                         decoded_.rows, in.width, in.height);
+      return error_message(fmt::format("MJPEG frame decodes to {}x{}, but the stream is {}x{}", decoded_.cols,
+                                       decoded_.rows, in.width, in.height));
     }
     for (std::size_t y = 0; y < height; ++y)
       std::memcpy(out.pixels.data() + y * width, decoded_.ptr(static_cast<int>(y)), width);
-    return std::nullopt;
+    return {};
   }
 
   const std::size_t bpp = *bytes_per_pixel(in.format);
   const std::size_t row_bytes = width * bpp;
   if (in.stride < row_bytes) {
-    return fmt::format("{} frame {}x{}: stride {} is less than width x {} bytes per pixel = {}",
-                       to_string(in.format), in.width, in.height, in.stride, bpp, row_bytes);
+    return error_message(fmt::format("{} frame {}x{}: stride {} is less than width x {} bytes per pixel = {}",
+                                     to_string(in.format), in.width, in.height, in.stride, bpp, row_bytes));
   }
   const std::size_t needed = in.stride * (height - 1) + row_bytes;
   if (in.bytes.size() < needed) {
-    return fmt::format("{} frame {}x{} with stride {} needs {} bytes, got {}", to_string(in.format), in.width,
-                       in.height, in.stride, needed, in.bytes.size());
+    return error_message(fmt::format("{} frame {}x{} with stride {} needs {} bytes, got {}",
+                                     to_string(in.format), in.width, in.height, in.stride, needed,
+                                     in.bytes.size()));
   }
   if ((in.format == SourceFormat::yuyv || in.format == SourceFormat::uyvy) && in.width % 2 != 0) {
-    return fmt::format("{} frame of odd width {}: 4:2:2 pairs need an even width", to_string(in.format),
-                       in.width);
+    return error_message(fmt::format("{} frame of odd width {}: 4:2:2 pairs need an even width",
+                                     to_string(in.format), in.width));
   }
 
   auto* src = const_cast<std::uint8_t*>(in.bytes.data());
@@ -166,8 +169,8 @@ std::optional<std::string> Mono8Converter::convert(const SourceImage& in, Frame&
     case SourceFormat::bayer_gbrg8:
     case SourceFormat::bayer_bggr8: {
       if (in.width < 2 || in.height < 2) {
-        return fmt::format("{} frame {}x{}: demosaicing needs at least 2x2 pixels", to_string(in.format),
-                           in.width, in.height);
+        return error_message(fmt::format("{} frame {}x{}: demosaicing needs at least 2x2 pixels",
+                                         to_string(in.format), in.width, in.height));
       }
       const cv::Mat raw(in.height, in.width, CV_8UC1, src, in.stride);
       cv::cvtColor(raw, dst, opencv_bayer_code(in.format));
@@ -185,8 +188,8 @@ std::optional<std::string> Mono8Converter::convert(const SourceImage& in, Frame&
   // cvtColor writes in place as long as dst keeps its size and type; had it reallocated, the frame
   // would silently keep old pixels.
   if (dst.data != out.pixels.data())
-    return std::string("internal error: conversion did not write into the frame");
-  return std::nullopt;
+    return error_message(std::string("internal error: conversion did not write into the frame"));
+  return {};
 }
 
 }  // namespace ugvwatch::camera

@@ -89,19 +89,20 @@ void ThreadedCamera::drive() {
   auto backoff = timing_.backoff_min;
   bool opened_before = false;
   while (!stop_requested_) {
-    OpenResult opened = backend_->open(stop_requested_);
+    auto opened = backend_->open(stop_requested_);
     if (stop_requested_) break;
-    if (!opened.camera) {
+    if (!opened || !*opened) {
+      const std::string error = opened ? std::string() : opened.error_text();
       // The same failure every few seconds for hours would flood the journal: log it on change.
-      if (opened.error != last_open_error_) {
-        spdlog::warn("{} (retrying with back-off up to {} ms)", opened.error, timing_.backoff_max.count());
-        last_open_error_ = opened.error;
+      if (error != last_open_error_) {
+        spdlog::warn("{} (retrying with back-off up to {} ms)", error, timing_.backoff_max.count());
+        last_open_error_ = error;
         // Already down, but for a new reason (the camera vanished, now it is not found): say so.
         if (state_.exchange(SensorState::down) == SensorState::down && callbacks_.on_state) {
-          callbacks_.on_state(SensorState::down, opened.error);
+          callbacks_.on_state(SensorState::down, error);
         }
       }
-      set_state(SensorState::down, opened.error);
+      set_state(SensorState::down, error);
       // Counted after the report, so whoever sees the count move also sees why.
       ++open_failures_;
       if (!sleep_for(backoff)) break;
@@ -111,8 +112,8 @@ void ThreadedCamera::drive() {
     last_open_error_.clear();
     if (opened_before) ++reconnects_;
     opened_before = true;
-    stream(*opened.camera);
-    opened.camera.reset();  // closes the device before waiting
+    stream(**opened);
+    opened->reset();  // closes the device before waiting
     if (stop_requested_) break;
     // A camera that was streaming gets a quick first retry; repeated failures back off from there.
     backoff = timing_.backoff_min;

@@ -257,7 +257,8 @@ void Components::make_laser_driver(const config::Config& settings) {
       recording.laser.get());
 }
 
-camera::CameraOrError Components::make_camera(const config::Config& settings, const DaemonOptions& options) {
+Result<std::unique_ptr<camera::Camera>> Components::make_camera(const config::Config& settings,
+                                                                const DaemonOptions& options) {
   camera::CameraCallbacks callbacks;
   callbacks.on_frame = [this](const Frame& frame) {
     // Recorded whatever its size: a recording shows what the camera sent.
@@ -268,12 +269,11 @@ camera::CameraOrError Components::make_camera(const config::Config& settings, co
     set_camera_driver_state(state, reason);
     spdlog::info("camera {}: {}", to_string(state), reason);
   };
-  if (options.camera_factory) return {options.camera_factory(std::move(callbacks)), {}};
+  if (options.camera_factory) return options.camera_factory(std::move(callbacks));
   if (settings.camera.backend == config::CameraBackend::replay) {
-    return {camera::make_recorded_camera(settings.replay.directory, settings.replay.speed,
-                                         std::chrono::milliseconds(settings.camera.stale_timeout_ms),
-                                         std::move(callbacks)),
-            {}};
+    return camera::make_recorded_camera(settings.replay.directory, settings.replay.speed,
+                                        std::chrono::milliseconds(settings.camera.stale_timeout_ms),
+                                        std::move(callbacks));
   }
   return camera::make_camera(settings.camera, std::move(callbacks));
 }

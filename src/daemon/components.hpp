@@ -6,18 +6,18 @@
 #include <atomic>
 #include <memory>
 #include <mutex>
+#include <opencv2/core/types.hpp>
 #include <optional>
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <opencv2/core/types.hpp>
 
 #include "alarm_sink.hpp"
 #include "odometry_input.hpp"
 #include "ugvwatch/camera/camera.hpp"
 #include "ugvwatch/camera/camera_recorder.hpp"
 #include "ugvwatch/common/repeat_limiter.hpp"
+#include "ugvwatch/common/result.hpp"
 #include "ugvwatch/config/config.hpp"
 #include "ugvwatch/daemon/daemon.hpp"
 #include "ugvwatch/hokuyo/hokuyo_driver.hpp"
@@ -139,7 +139,8 @@ struct Components {
 
   // The live sensors, fed to the pipeline and to the recorders (not started).
   void make_laser_driver(const config::Config& settings);
-  [[nodiscard]] camera::CameraOrError make_camera(const config::Config& settings, const DaemonOptions& options);
+  [[nodiscard]] Result<std::unique_ptr<camera::Camera>> make_camera(const config::Config& settings,
+                                                                    const DaemonOptions& options);
 
   // The fleet output a configuration asks for (null when mqtt.url is ""), not started.
   [[nodiscard]] static output::Result<std::unique_ptr<mqtt::MqttOutput>> make_mqtt(const config::Config& settings);

@@ -161,10 +161,10 @@ std::unique_ptr<Components> Daemon::build(const config::Config& config, std::str
   if (camera_configured) {
     auto made = c->make_camera(config, options_);
     if (!made.ok()) {
-      error = "camera: " + made.error;
+      error = "camera: " + made.error_text();
       return nullptr;
     }
-    c->camera = std::move(made.camera);
+    c->camera = std::move(made).value();
     c->set_camera_driver_state(SensorState::down, "opening the camera");  // until the first frames arrive
   }
   c->make_laser_driver(config);

@@ -118,8 +118,8 @@ std::string build_parts(Components& c, const config::Config& next, const ReloadP
   }
   if (plan.camera && next.camera.backend != config::CameraBackend::none) {
     auto made = c.make_camera(next, options);
-    if (!made.ok()) return "camera: " + made.error;
-    parts.camera = std::move(made.camera);
+    if (!made.ok()) return "camera: " + made.error_text();
+    parts.camera = std::move(made).value();
   }
   return {};
 }

@@ -32,7 +32,7 @@ inline bool on_path(const std::string& program) {
 // Whether a GigE Vision device answers on 127.0.0.1's GVCP port.
 inline bool gvcp_answers() {
   std::atomic<bool> never{false};
-  return !camera::probe_gvcp("127.0.0.1", std::chrono::milliseconds(300), never).has_value();
+  return camera::probe_gvcp("127.0.0.1", std::chrono::milliseconds(300), never).ok();
 }
 
 // Whether a fake camera can be started here: installed, and the loopback's GVCP port free. Says why

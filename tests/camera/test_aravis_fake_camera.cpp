@@ -62,7 +62,7 @@ TEST_CASE("camera: aravis streams from the fake GigE camera, notices it die and 
   test::FrameLog log;
   auto made = camera::make_camera(settings, log.callbacks(), timing);
   REQUIRE(made.ok());
-  auto& cam = *made.camera;
+  auto& cam = **made;
   cam.start();
 
   REQUIRE(test::wait_for([&] { return log.frame_count() >= 10; }, 20s));
@@ -121,7 +121,7 @@ TEST_CASE("camera: a frame callback that throws leaves the aravis driver down wi
   };
   auto made = camera::make_camera(settings, std::move(callbacks), timing);
   REQUIRE(made.ok());
-  auto& cam = *made.camera;
+  auto& cam = **made;
   cam.start();
 
   // Before, the exception left the driver thread and std::terminate ended the process.

@@ -36,12 +36,12 @@ camera::CameraOptions fake_camera_settings() {
 
 std::unique_ptr<camera::OpenCamera> open_camera(camera::CameraBackend& backend) {
   std::atomic<bool> never{false};
-  camera::OpenResult opened;
+  Result<std::unique_ptr<camera::OpenCamera>> opened = error_message("not opened yet");
   // The fake camera answers discovery a moment before it accepts a controller.
-  test::wait_for([&] { return (opened = backend.open(never)).camera != nullptr; }, 10s);
-  INFO(opened.error);
-  REQUIRE(opened.camera != nullptr);
-  return std::move(opened.camera);
+  test::wait_for([&] { return (opened = backend.open(never)).ok(); }, 10s);
+  INFO(opened.error_text());
+  REQUIRE(opened.ok());
+  return std::move(opened).value();
 }
 
 int grab_frames(camera::OpenCamera& open, int wanted) {

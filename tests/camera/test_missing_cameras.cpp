@@ -30,14 +30,14 @@ std::string reason_while_missing(const camera::CameraOptions& settings) {
   test::FrameLog log;
   auto made = camera::make_camera(settings, log.callbacks(), fast_retries());
   REQUIRE(made.ok());
-  REQUIRE(made.camera);
-  made.camera->start();
-  REQUIRE(test::wait_for([&] { return made.camera->counters().open_failures >= 3; }, 30s));
-  CHECK(made.camera->state() == SensorState::down);
+  REQUIRE(*made);
+  (*made)->start();
+  REQUIRE(test::wait_for([&] { return (*made)->counters().open_failures >= 3; }, 30s));
+  CHECK((*made)->state() == SensorState::down);
   CHECK(log.frame_count() == 0);
   const std::string reason = log.last_reason();
-  made.camera->stop();
-  CHECK(made.camera->state() == SensorState::down);
+  (*made)->stop();
+  CHECK((*made)->state() == SensorState::down);
   for (const auto& [state, why] : log.states()) CHECK(state == SensorState::down);
   return reason;
 }
@@ -47,27 +47,27 @@ std::string reason_while_missing(const camera::CameraOptions& settings) {
 TEST_CASE("camera: backend none makes no camera and no error", "[camera][factory]") {
   auto made = camera::make_camera(settings_for(camera::BackendKind::none, ""), {});
   CHECK(made.ok());
-  CHECK(made.camera == nullptr);
+  CHECK(*made == nullptr);
 }
 
 TEST_CASE("camera: settings that can never work are refused with the reason", "[camera][factory]") {
   auto replay = camera::make_camera(settings_for(camera::BackendKind::replay, ""), {});
   REQUIRE_FALSE(replay.ok());
-  CHECK_THAT(replay.error, Catch::Contains("replay"));
+  CHECK_THAT(replay.error_text(), Catch::Contains("replay"));
 
   auto guid = camera::make_camera(settings_for(camera::BackendKind::dc1394, "firefly"), {});
   REQUIRE_FALSE(guid.ok());
-  CHECK_THAT(guid.error, Catch::Contains("dc1394: camera id 'firefly' is not a GUID"));
+  CHECK_THAT(guid.error_text(), Catch::Contains("dc1394: camera id 'firefly' is not a GUID"));
 
   auto path = camera::make_camera(settings_for(camera::BackendKind::v4l2, "video0"), {});
   REQUIRE_FALSE(path.ok());
-  CHECK_THAT(path.error, Catch::Contains("v4l2: camera id 'video0' is not a device path"));
+  CHECK_THAT(path.error_text(), Catch::Contains("v4l2: camera id 'video0' is not a device path"));
 
   auto size = settings_for(camera::BackendKind::aravis, "");
   size.width = 0;
   auto bad_size = camera::make_camera(size, {});
   REQUIRE_FALSE(bad_size.ok());
-  CHECK_THAT(bad_size.error, Catch::Contains("0x480"));
+  CHECK_THAT(bad_size.error_text(), Catch::Contains("0x480"));
 }
 
 TEST_CASE("camera: dc1394 without the camera reports it down and keeps looking", "[camera][dc1394]") {

@@ -43,7 +43,7 @@ TEST_CASE("camera: mono8 is copied row by row without the row padding", "[camera
     for (int x = 0; x < width; ++x) bytes[y * stride + x] = static_cast<std::uint8_t>(10 * y + x);
   Mono8Converter converter;
   Frame out;
-  REQUIRE_FALSE(converter.convert(image_of(SourceFormat::mono8, width, height, stride, bytes), out));
+  REQUIRE(converter.convert(image_of(SourceFormat::mono8, width, height, stride, bytes), out).ok());
   CHECK(out.width == width);
   CHECK(out.height == height);
   CHECK(out.stride == width);
@@ -65,8 +65,8 @@ TEST_CASE("camera: 16-bit mono keeps the high byte, in either byte order", "[cam
   }
   Mono8Converter converter;
   Frame le, be;
-  REQUIRE_FALSE(converter.convert(image_of(SourceFormat::mono16_le, width, height, 8, little), le));
-  REQUIRE_FALSE(converter.convert(image_of(SourceFormat::mono16_be, width, height, 8, big), be));
+  REQUIRE(converter.convert(image_of(SourceFormat::mono16_le, width, height, 8, little), le).ok());
+  REQUIRE(converter.convert(image_of(SourceFormat::mono16_be, width, height, 8, big), be).ok());
   for (std::size_t i = 0; i < values.size(); ++i) {
     CHECK(le.pixels[i] == values[i] / 256);
     CHECK(be.pixels[i] == values[i] / 256);
@@ -88,8 +88,8 @@ TEST_CASE("camera: YUYV and UYVY keep the luma samples", "[camera][convert]") {
   }
   Mono8Converter converter;
   Frame a, b;
-  REQUIRE_FALSE(converter.convert(image_of(SourceFormat::yuyv, width, height, 8, yuyv), a));
-  REQUIRE_FALSE(converter.convert(image_of(SourceFormat::uyvy, width, height, 8, uyvy), b));
+  REQUIRE(converter.convert(image_of(SourceFormat::yuyv, width, height, 8, yuyv), a).ok());
+  REQUIRE(converter.convert(image_of(SourceFormat::uyvy, width, height, 8, uyvy), b).ok());
   for (std::size_t i = 0; i < luma_values.size(); ++i) {
     CHECK(a.pixels[i] == luma_values[i]);
     CHECK(b.pixels[i] == luma_values[i]);
@@ -105,8 +105,8 @@ TEST_CASE("camera: RGB and BGR become BT.601 luma", "[camera][convert]") {
   }
   Mono8Converter converter;
   Frame a, b;
-  REQUIRE_FALSE(converter.convert(image_of(SourceFormat::rgb8, 2, 2, 6, rgb), a));
-  REQUIRE_FALSE(converter.convert(image_of(SourceFormat::bgr8, 2, 2, 6, bgr), b));
+  REQUIRE(converter.convert(image_of(SourceFormat::rgb8, 2, 2, 6, rgb), a).ok());
+  REQUIRE(converter.convert(image_of(SourceFormat::bgr8, 2, 2, 6, bgr), b).ok());
   for (std::size_t i = 0; i < colours.size(); ++i) {
     const int expected = luma(colours[i][0], colours[i][1], colours[i][2]);
     CHECK(a.pixels[i] == expected);
@@ -128,8 +128,8 @@ TEST_CASE("camera: every Bayer pattern is demosaiced with its own colour order",
     const int size = 8;
     Mono8Converter converter;
     Frame out;
-    REQUIRE_FALSE(
-        converter.convert(image_of(format, size, size, size, mosaic(pattern, size, size, r, g, b)), out));
+    REQUIRE(converter.convert(image_of(format, size, size, size, mosaic(pattern, size, size, r, g, b)), out)
+                .ok());
     // The interior, where every interpolation has all its neighbours.
     for (int y = 2; y < size - 2; ++y)
       for (int x = 2; x < size - 2; ++x) CHECK(out.pixels[y * size + x] == expected);
@@ -145,7 +145,7 @@ TEST_CASE("camera: MJPEG frames are decoded to grey", "[camera][convert]") {
   REQUIRE(cv::imencode(".jpg", grey, jpeg, {cv::IMWRITE_JPEG_QUALITY, 95}));
   Mono8Converter converter;
   Frame out;
-  REQUIRE_FALSE(converter.convert(image_of(SourceFormat::mjpeg, 16, 16, 0, jpeg), out));
+  REQUIRE(converter.convert(image_of(SourceFormat::mjpeg, 16, 16, 0, jpeg), out).ok());
   REQUIRE(out.pixels.size() == 256);
   for (int y = 0; y < 16; ++y)
     for (int x = 0; x < 16; ++x) CHECK(out.pixels[y * 16 + x] == (x < 8 ? 40 : 220));
@@ -153,19 +153,19 @@ TEST_CASE("camera: MJPEG frames are decoded to grey", "[camera][convert]") {
   SECTION("a colour JPEG gives its luma") {
     cv::Mat colour(16, 16, CV_8UC3, cv::Scalar(50, 100, 200));  // B, G, R
     REQUIRE(cv::imencode(".jpg", colour, jpeg, {cv::IMWRITE_JPEG_QUALITY, 95}));
-    REQUIRE_FALSE(converter.convert(image_of(SourceFormat::mjpeg, 16, 16, 0, jpeg), out));
+    REQUIRE(converter.convert(image_of(SourceFormat::mjpeg, 16, 16, 0, jpeg), out).ok());
     for (auto p : out.pixels) CHECK(std::abs(int(p) - luma(200, 100, 50)) <= 1);  // YCbCr rounding
   }
   SECTION("a JPEG of another size than the stream is an error naming both") {
     auto problem = converter.convert(image_of(SourceFormat::mjpeg, 32, 16, 0, jpeg), out);
-    REQUIRE(problem);
-    CHECK_THAT(*problem, Catch::Contains("16x16") && Catch::Contains("32x16"));
+    REQUIRE_FALSE(problem.ok());
+    CHECK_THAT(problem.error_text(), Catch::Contains("16x16") && Catch::Contains("32x16"));
   }
   SECTION("bytes that are no JPEG are an error") {
     std::vector<std::uint8_t> garbage(200, 0x5A);
     auto problem = converter.convert(image_of(SourceFormat::mjpeg, 16, 16, 0, garbage), out);
-    REQUIRE(problem);
-    CHECK_THAT(*problem, Catch::Contains("could not be decoded"));
+    REQUIRE_FALSE(problem.ok());
+    CHECK_THAT(problem.error_text(), Catch::Contains("could not be decoded"));
   }
 }
 
@@ -174,28 +174,28 @@ TEST_CASE("camera: malformed frames are errors that say what is wrong", "[camera
   Frame out;
   std::vector<std::uint8_t> bytes(100);
   auto stride = converter.convert(image_of(SourceFormat::mono16_le, 10, 5, 10, bytes), out);
-  REQUIRE(stride);
-  CHECK_THAT(*stride, Catch::Contains("stride 10") && Catch::Contains("20"));
+  REQUIRE_FALSE(stride.ok());
+  CHECK_THAT(stride.error_text(), Catch::Contains("stride 10") && Catch::Contains("20"));
   auto short_buffer = converter.convert(image_of(SourceFormat::mono8, 10, 11, 10, bytes), out);
-  REQUIRE(short_buffer);
-  CHECK_THAT(*short_buffer, Catch::Contains("needs 110 bytes, got 100"));
+  REQUIRE_FALSE(short_buffer.ok());
+  CHECK_THAT(short_buffer.error_text(), Catch::Contains("needs 110 bytes, got 100"));
   auto odd = converter.convert(image_of(SourceFormat::yuyv, 5, 2, 10, bytes), out);
-  REQUIRE(odd);
-  CHECK_THAT(*odd, Catch::Contains("odd width 5"));
+  REQUIRE_FALSE(odd.ok());
+  CHECK_THAT(odd.error_text(), Catch::Contains("odd width 5"));
   auto empty = converter.convert(image_of(SourceFormat::mono8, 0, 2, 10, bytes), out);
-  REQUIRE(empty);
-  CHECK_THAT(*empty, Catch::Contains("0x2"));
+  REQUIRE_FALSE(empty.ok());
+  CHECK_THAT(empty.error_text(), Catch::Contains("0x2"));
 }
 
 TEST_CASE("camera: converting frames of one size reuses the frame's buffer", "[camera][convert]") {
   Mono8Converter converter;
   Frame out;
   std::vector<std::uint8_t> rgb(64 * 48 * 3, 77);
-  REQUIRE_FALSE(converter.convert(image_of(SourceFormat::rgb8, 64, 48, 64 * 3, rgb), out));
+  REQUIRE(converter.convert(image_of(SourceFormat::rgb8, 64, 48, 64 * 3, rgb), out).ok());
   const auto* data = out.pixels.data();
   const auto capacity = out.pixels.capacity();
   std::fill(rgb.begin(), rgb.end(), 200);
-  REQUIRE_FALSE(converter.convert(image_of(SourceFormat::rgb8, 64, 48, 64 * 3, rgb), out));
+  REQUIRE(converter.convert(image_of(SourceFormat::rgb8, 64, 48, 64 * 3, rgb), out).ok());
   CHECK(out.pixels.data() == data);
   CHECK(out.pixels.capacity() == capacity);
   CHECK(out.pixels[0] == 200);

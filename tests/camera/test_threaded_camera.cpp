@@ -62,12 +62,12 @@ class ScriptedBackend final : public CameraBackend {
  public:
   explicit ScriptedBackend(Script& script) : script_(script) {}
   [[nodiscard]] std::string_view name() const override { return "scripted"; }
-  OpenResult open(const std::atomic<bool>&) override {
+  Result<std::unique_ptr<OpenCamera>> open(const std::atomic<bool>&) override {
     std::lock_guard lock(script_.mutex);
     ++script_.open_attempts;
-    if (!script_.present) return {nullptr, "scripted: no camera 'x' found"};
+    if (!script_.present) return error_message("scripted: no camera 'x' found");
     ++script_.opens;
-    return {std::make_unique<ScriptedCamera>(script_), {}};
+    return std::unique_ptr<OpenCamera>(std::make_unique<ScriptedCamera>(script_));
   }
 
  private:

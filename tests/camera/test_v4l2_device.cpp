@@ -47,9 +47,9 @@ TEST_CASE("camera: v4l2 streams from a capture device when there is one", "[came
   test::FrameLog log;
   auto made = camera::make_camera(settings, log.callbacks());
   REQUIRE(made.ok());
-  made.camera->start();
+  (*made)->start();
   const bool streamed = test::wait_for([&] { return log.frame_count() >= 10; }, 20s);
-  made.camera->stop();
+  (*made)->stop();
   INFO("last state reason: " << log.last_reason());
   REQUIRE(streamed);
   const auto frames = log.frames();

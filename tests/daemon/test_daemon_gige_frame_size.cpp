@@ -29,7 +29,7 @@ bool fake_camera_installed() {
 
 bool gvcp_answers() {
   std::atomic<bool> never{false};
-  return !camera::probe_gvcp("127.0.0.1", 300ms, never).has_value();
+  return camera::probe_gvcp("127.0.0.1", 300ms, never).ok();
 }
 
 struct Run {

@@ -517,9 +517,9 @@ class AravisOpenCamera final : public OpenCamera {
     image.stride = static_cast<std::size_t>(image.width) * bytes_per_pixel(*format).value_or(1) +
                    static_cast<std::size_t>(std::max(x_padding, 0));
     image.bytes = {data, data == nullptr ? 0 : size};
-    if (auto problem = converter_.convert(image, frame)) {
+    if (auto converted = converter_.convert(image, frame); !converted) {
       result.kind = GrabResult::Kind::bad_frame;
-      result.reason = fmt::format("aravis: camera {}: {}", label_, *problem);
+      result.reason = fmt::format("aravis: camera {}: {}", label_, converted.error_text());
       return;
     }
     frame.received_ns = received_ns;
@@ -558,17 +558,17 @@ class AravisBackend final : public CameraBackend {
 
   [[nodiscard]] std::string_view name() const override { return kName; }
 
-  OpenResult open(const std::atomic<bool>& stop_requested) override {
+  Result<std::unique_ptr<OpenCamera>> open(const std::atomic<bool>& stop_requested) override {
     const std::string& id = settings_.id;
     const std::string not_found =
         id.empty() ? std::string("aravis: no camera found") : fmt::format("aravis: no camera '{}' found", id);
     if (is_ipv4_address(id)) {
-      if (auto problem = probe_gvcp(id, kProbeTimeout, stop_requested))
-        return {nullptr, not_found + ": " + *problem};
+      if (auto probed = probe_gvcp(id, kProbeTimeout, stop_requested); !probed)
+        return error_message(not_found + ": " + probed.error_text());
     }
     GError* error = nullptr;
     ArvCamera* camera = arv_camera_new(id.empty() ? nullptr : id.c_str(), &error);
-    if (camera == nullptr) return {nullptr, not_found + ": " + take_message(error)};
+    if (camera == nullptr) return error_message(not_found + ": " + take_message(error));
 
     const char* device_id = arv_camera_get_device_id(camera, nullptr);
     const std::string label =
@@ -586,13 +586,13 @@ class AravisBackend final : public CameraBackend {
     if (error != nullptr || payload == 0) {
       const std::string why = error != nullptr ? take_message(error) : std::string("payload size 0");
       g_object_unref(camera);
-      return {nullptr, fmt::format("aravis: camera {}: cannot size the frame buffers: {}", label, why)};
+      return error_message(fmt::format("aravis: camera {}: cannot size the frame buffers: {}", label, why));
     }
     ArvStream* stream = arv_camera_create_stream(camera, nullptr, nullptr, &error);
     if (stream == nullptr) {
       const std::string why = take_message(error);
       g_object_unref(camera);
-      return {nullptr, fmt::format("aravis: camera {}: cannot create the stream: {}", label, why)};
+      return error_message(fmt::format("aravis: camera {}: cannot create the stream: {}", label, why));
     }
     if (ARV_IS_GV_STREAM(stream)) {
       // Room in the socket for a whole frame: a burst of packets must not overflow the default.
@@ -609,13 +609,12 @@ class AravisBackend final : public CameraBackend {
       const std::string why = take_message(error);
       g_object_unref(stream);
       g_object_unref(camera);
-      return {nullptr, fmt::format("aravis: camera {}: cannot start the acquisition: {}", label, why)};
+      return error_message(fmt::format("aravis: camera {}: cannot start the acquisition: {}", label, why));
     }
     spdlog::info("aravis: camera {} streaming, {:.1f} fps, {} byte frames", label, fps, payload);
-    return {std::make_unique<AravisOpenCamera>(camera, stream, std::move(lost), label,
-                                               arv_camera_is_gv_device(camera) != FALSE, fps,
-                                               !settings_.exposure_us.has_value(), releaser_),
-            {}};
+    return std::unique_ptr<OpenCamera>(std::make_unique<AravisOpenCamera>(
+        camera, stream, std::move(lost), label, arv_camera_is_gv_device(camera) != FALSE, fps,
+        !settings_.exposure_us.has_value(), releaser_));
   }
 
  private:

@@ -49,24 +49,25 @@ bool is_ipv4_address(const std::string& address) {
   return ::inet_pton(AF_INET, address.c_str(), &parsed) == 1;
 }
 
-std::optional<std::string> probe_gvcp(const std::string& address, std::chrono::milliseconds timeout,
-                                      const std::atomic<bool>& stop_requested) {
+Status probe_gvcp(const std::string& address, std::chrono::milliseconds timeout,
+                  const std::atomic<bool>& stop_requested) {
   sockaddr_in peer{};
   peer.sin_family = AF_INET;
   peer.sin_port = htons(kGvcpPort);
   if (::inet_pton(AF_INET, address.c_str(), &peer.sin_addr) != 1) {
-    return fmt::format("'{}' is not an IPv4 address", address);
+    return error_message(fmt::format("'{}' is not an IPv4 address", address));
   }
   Socket socket;
-  if (socket.fd() < 0) return fmt::format("cannot open a UDP socket: {}", std::strerror(errno));
+  if (socket.fd() < 0)
+    return error_message(fmt::format("cannot open a UDP socket: {}", std::strerror(errno)));
 
   const std::array<std::uint8_t, 8> command{kGvcpKey,        kFlagAcknowledge, 0, kDiscoveryCommand, 0, 0,
                                             kRequestId >> 8, kRequestId & 0xff};
   // Connected, so that an ICMP "port unreachable" comes back as ECONNREFUSED instead of a timeout.
   if (::connect(socket.fd(), reinterpret_cast<const sockaddr*>(&peer), sizeof peer) < 0 ||
       ::send(socket.fd(), command.data(), command.size(), 0) < 0) {
-    return fmt::format("cannot send a GigE Vision discovery to {}:{}: {}", address, kGvcpPort,
-                       std::strerror(errno));
+    return error_message(fmt::format("cannot send a GigE Vision discovery to {}:{}: {}", address, kGvcpPort,
+                                     std::strerror(errno)));
   }
   const std::int64_t deadline = monotonic_ns() + std::chrono::nanoseconds(timeout).count();
   std::array<std::uint8_t, 576> reply{};
@@ -78,13 +79,15 @@ std::optional<std::string> probe_gvcp(const std::string& address, std::chrono::m
     const int ready = ::poll(&p, 1, static_cast<int>(std::min<std::int64_t>(left_ms, 50)));
     if (ready <= 0) continue;
     const ssize_t n = ::recv(socket.fd(), reply.data(), reply.size(), 0);
-    if (n < 0 && errno == ECONNREFUSED) return fmt::format("nothing listens on {}:{}", address, kGvcpPort);
+    if (n < 0 && errno == ECONNREFUSED) {
+      return error_message(fmt::format("nothing listens on {}:{}", address, kGvcpPort));
+    }
     if (n >= 8 && read_be16(reply.data() + 2) == kDiscoveryAck && read_be16(reply.data() + 6) == kRequestId) {
-      return std::nullopt;
+      return {};
     }
   }
-  return fmt::format("no GigE Vision discovery reply from {}:{} within {} ms", address, kGvcpPort,
-                     timeout.count());
+  return error_message(fmt::format("no GigE Vision discovery reply from {}:{} within {} ms", address,
+                                   kGvcpPort, timeout.count()));
 }
 
 }  // namespace ugvwatch::camera

@@ -5,8 +5,9 @@
 
 #include <atomic>
 #include <chrono>
-#include <optional>
 #include <string>
+
+#include "ugvwatch/common/result.hpp"
 
 namespace ugvwatch::camera {
 
@@ -14,8 +15,8 @@ namespace ugvwatch::camera {
 bool is_ipv4_address(const std::string& address);
 
 // Sends a GVCP discovery command to address:3956 and waits up to `timeout` for the acknowledgement.
-// nullopt if a device answered, else the reason (no answer, socket error).
-std::optional<std::string> probe_gvcp(const std::string& address, std::chrono::milliseconds timeout,
-                                      const std::atomic<bool>& stop_requested);
+// Succeeds if a device answered, else the error says why not (no answer, socket error).
+Status probe_gvcp(const std::string& address, std::chrono::milliseconds timeout,
+                  const std::atomic<bool>& stop_requested);
 
 }  // namespace ugvwatch::camera

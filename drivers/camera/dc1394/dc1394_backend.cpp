@@ -346,9 +346,9 @@ class Dc1394OpenCamera final : public OpenCamera {
                       static_cast<int>(f.size[1]),
                       stride,
                       {f.image, static_cast<std::size_t>(f.image_bytes)}};
-    if (auto problem = converter_.convert(image, frame)) {
+    if (auto converted = converter_.convert(image, frame); !converted) {
       result.kind = GrabResult::Kind::bad_frame;
-      result.reason = fmt::format("dc1394: camera {}: {}", label_, *problem);
+      result.reason = fmt::format("dc1394: camera {}: {}", label_, converted.error_text());
       return;
     }
     if (!settings_.exposure_us && monotonic_ns() - exposure_read_mono_ns_ > kExposureRefreshNs)
@@ -383,11 +383,11 @@ class Dc1394Backend final : public CameraBackend {
   explicit Dc1394Backend(CameraOptions settings) : settings_(std::move(settings)) {}
   [[nodiscard]] std::string_view name() const override { return kName; }
 
-  OpenResult open(const std::atomic<bool>& /*stop_requested*/) override {
+  Result<std::unique_ptr<OpenCamera>> open(const std::atomic<bool>& /*stop_requested*/) override {
     auto camera = std::make_unique<Dc1394OpenCamera>(settings_);
     std::string error = camera->start();
-    if (!error.empty()) return {nullptr, std::move(error)};
-    return {std::move(camera), {}};
+    if (!error.empty()) return error_message(std::move(error));
+    return std::unique_ptr<OpenCamera>(std::move(camera));
   }
 
  private:

@@ -304,9 +304,9 @@ class V4l2OpenCamera final : public OpenCamera {
         std::min<std::size_t>(buf.bytesused != 0 ? buf.bytesused : image_bytes_, mapped.length);
     SourceImage image{
         format_, width_, height_, stride_, {static_cast<const std::uint8_t*>(mapped.start), used}};
-    if (auto problem = converter_.convert(image, frame)) {
+    if (auto converted = converter_.convert(image, frame); !converted) {
       result.kind = GrabResult::Kind::bad_frame;
-      result.reason = fmt::format("v4l2: camera '{}': {}", path_, *problem);
+      result.reason = fmt::format("v4l2: camera '{}': {}", path_, converted.error_text());
       return;
     }
     if (!settings_.exposure_us && monotonic_ns() - exposure_read_mono_ns_ > kExposureRefreshNs)
@@ -356,7 +356,7 @@ class V4l2Backend final : public CameraBackend {
   explicit V4l2Backend(CameraOptions settings) : settings_(std::move(settings)) {}
   [[nodiscard]] std::string_view name() const override { return kName; }
 
-  OpenResult open(const std::atomic<bool>& /*stop_requested*/) override {
+  Result<std::unique_ptr<OpenCamera>> open(const std::atomic<bool>& /*stop_requested*/) override {
     std::vector<std::string> paths;
     if (!settings_.id.empty()) {
       paths.push_back(settings_.id);
@@ -366,16 +366,16 @@ class V4l2Backend final : public CameraBackend {
         std::error_code ec;
         if (std::filesystem::exists(p, ec)) paths.push_back(std::move(p));
       }
-      if (paths.empty()) return {nullptr, "v4l2: no camera found (no /dev/video* device)"};
+      if (paths.empty()) return error_message("v4l2: no camera found (no /dev/video* device)");
     }
     std::string error;
     for (const auto& path : paths) {
       auto camera = std::make_unique<V4l2OpenCamera>(path, settings_);
       error = camera->start();
-      if (error.empty()) return {std::move(camera), {}};
+      if (error.empty()) return std::unique_ptr<OpenCamera>(std::move(camera));
     }
     if (settings_.id.empty()) error = "v4l2: no camera found among /dev/video*: " + error;
-    return {nullptr, error};
+    return error_message(std::move(error));
   }
 
  private:

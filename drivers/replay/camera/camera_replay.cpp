@@ -50,9 +50,10 @@ const Frame* CameraReplay::next_frame() {
   while (auto record = reader_.next_frame()) {
     const replay::FrameHeader& h = record->header;
     const auto format = source_format(h.format);
-    std::optional<std::string> problem;
+    Status converted;
     if (!format) {
-      problem = fmt::format("pixel format {} has no mono8 conversion", replay::to_string(h.format));
+      converted =
+          error_message(fmt::format("pixel format {} has no mono8 conversion", replay::to_string(h.format)));
     } else if (*format == SourceFormat::mono8) {
       // Kept exactly as the camera delivered it, row padding included.
       frame_.width = static_cast<int>(h.width);
@@ -68,11 +69,11 @@ const Frame* CameraReplay::next_frame() {
           static_cast<int>(h.height),
           h.stride,
           {reinterpret_cast<const std::uint8_t*>(record->pixels.data()), record->pixels.size()}};
-      problem = converter_.convert(image, frame_);
+      converted = converter_.convert(image, frame_);
     }
-    if (problem) {
+    if (!converted) {
       ++counters_.conversion_errors;
-      spdlog::warn("camera replay: frame {} skipped: {}", h.sequence, *problem);
+      spdlog::warn("camera replay: frame {} skipped: {}", h.sequence, converted.error_text());
       continue;
     }
     frame_.seq = h.sequence;

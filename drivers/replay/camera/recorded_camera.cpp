@@ -23,9 +23,9 @@ class RecordedStream final : public OpenCamera {
   GrabResult grab(std::chrono::milliseconds timeout, Frame& frame) override {
     GrabResult result;
     if (pending_ == nullptr) {
-      if (auto problem = read_next()) {
+      if (auto read = read_next(); !read) {
         result.kind = GrabResult::Kind::lost;
-        result.reason = *problem;
+        result.reason = read.error_text();
         return result;
       }
     }
@@ -63,24 +63,26 @@ class RecordedStream final : public OpenCamera {
     return pass_start_mono_ns_ + static_cast<std::int64_t>(static_cast<double>(received_ns - pass_first_ns_) / speed_);
   }
 
-  // The next frame into pending_, or why there is none.
-  std::optional<std::string> read_next() {
+  // The next frame into pending_; the error says why there is none.
+  Status read_next() {
     pending_ = replay_.next_frame();
     if (pending_ != nullptr) {
       if (!last_received_ns_) start_pass(monotonic_ns());
-      return std::nullopt;
+      return {};
     }
-    if (!last_received_ns_) return fmt::format("replay: {}: the recording has no frames", dir_.string());
+    if (!last_received_ns_)
+      return error_message(fmt::format("replay: {}: the recording has no frames", dir_.string()));
     // The end: from the start again, one frame interval after the last frame, seq going on.
     const auto next_start = due_mono_ns(*last_received_ns_ + std::max<std::int64_t>(interval_ns_, 1'000'000));
     auto reopened = CameraReplay::open(dir_);
-    if (!reopened) return "replay: " + reopened.error().message;
+    if (!reopened) return error_message("replay: " + reopened.error().message);
     replay_ = std::move(reopened).value();
     pending_ = replay_.next_frame();
-    if (pending_ == nullptr) return fmt::format("replay: {}: the recording has no frames", dir_.string());
+    if (pending_ == nullptr)
+      return error_message(fmt::format("replay: {}: the recording has no frames", dir_.string()));
     last_seq_.reset();
     start_pass(speed_ > 0.0 ? next_start : monotonic_ns());
-    return std::nullopt;
+    return {};
   }
 
   void start_pass(std::int64_t start_mono_ns) {
@@ -104,10 +106,11 @@ class RecordingBackend final : public CameraBackend {
  public:
   RecordingBackend(std::filesystem::path dir, double speed) : dir_(std::move(dir)), speed_(speed) {}
   [[nodiscard]] std::string_view name() const override { return "replay"; }
-  OpenResult open(const std::atomic<bool>&) override {
+  Result<std::unique_ptr<OpenCamera>> open(const std::atomic<bool>&) override {
     auto replay = CameraReplay::open(dir_);
-    if (!replay) return {nullptr, "replay: " + replay.error().message};
-    return {std::make_unique<RecordedStream>(dir_, speed_, std::move(replay).value()), {}};
+    if (!replay) return error_message("replay: " + replay.error().message);
+    return std::unique_ptr<OpenCamera>(
+        std::make_unique<RecordedStream>(dir_, speed_, std::move(replay).value()));
   }
 
  private:

@@ -12,8 +12,9 @@
 #include <string>
 #include <string_view>
 
-#include "ugvwatch/common/sensor_state.hpp"
 #include "ugvwatch/camera/camera_options.hpp"
+#include "ugvwatch/common/result.hpp"
+#include "ugvwatch/common/sensor_state.hpp"
 #include "ugvwatch/frame.hpp"
 
 namespace ugvwatch::camera {
@@ -66,18 +67,11 @@ class Camera {
 
 // What make_camera gives: a camera, or the reason why the settings cannot make one. For backend
 // "none" both are empty: no camera, the heartbeat reports "off".
-struct CameraOrError {
-  std::unique_ptr<Camera> camera;
-  std::string error;
-
-  [[nodiscard]] bool ok() const { return error.empty(); }
-};
-
 // Builds the camera of the configured backend, not yet started. Fails only on settings that can
 // never work (an id of the wrong form, the "replay" backend, which is no device: see
 // make_recorded_camera); a camera that is merely absent is not an error here: the driver reports it as
-// "down" and keeps looking.
-CameraOrError make_camera(const CameraOptions& settings, CameraCallbacks callbacks,
-                          const CameraTiming& timing = {});
+// "down" and keeps looking. Backend "none" succeeds with no camera.
+Result<std::unique_ptr<Camera>> make_camera(const CameraOptions& settings, CameraCallbacks callbacks,
+                                            const CameraTiming& timing = {});
 
 }  // namespace ugvwatch::camera

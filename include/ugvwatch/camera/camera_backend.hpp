@@ -16,6 +16,7 @@
 
 namespace ugvwatch::camera {
 
+// Four outcomes, two of them normal (a frame, a timeout): not a value-or-error.
 struct GrabResult {
   enum class Kind {
     frame,      // `frame` holds a new mono8 frame with host_ns and received_ns set
@@ -40,18 +41,13 @@ class OpenCamera {
   virtual void abandon() {}
 };
 
-struct OpenResult {
-  std::unique_ptr<OpenCamera> camera;
-  std::string error;  // when camera is null: names the backend and the id, e.g. "aravis: no camera ..."
-};
-
 class CameraBackend {
  public:
   virtual ~CameraBackend() = default;
   [[nodiscard]] virtual std::string_view name() const = 0;
   // Opens and starts streaming. A long search should look at `stop_requested` now and then and
-  // give up early when it is set.
-  virtual OpenResult open(const std::atomic<bool>& stop_requested) = 0;
+  // give up early when it is set. The error names the backend and the id, e.g. "aravis: no camera ...".
+  virtual Result<std::unique_ptr<OpenCamera>> open(const std::atomic<bool>& stop_requested) = 0;
 };
 
 // A camera driven by the shared loop: opened with back-off on its own thread, `stale_after`

@@ -12,6 +12,7 @@
 #include <string>
 #include <string_view>
 
+#include "ugvwatch/common/result.hpp"
 #include "ugvwatch/frame.hpp"
 
 namespace ugvwatch::camera {
@@ -48,10 +49,10 @@ struct SourceImage {
 
 class Mono8Converter {
  public:
-  // Writes `in` into out.width/height/stride/pixels (stride = width). Returns nullopt on success,
-  // else a sentence naming what is wrong (size, stride, short buffer, undecodable JPEG); `out` is
-  // then unspecified. Seq and stamps of `out` are left alone.
-  std::optional<std::string> convert(const SourceImage& in, Frame& out);
+  // Writes `in` into out.width/height/stride/pixels (stride = width). On failure the error is a
+  // sentence naming what is wrong (size, stride, short buffer, undecodable JPEG) and `out` is
+  // unspecified. Seq and stamps of `out` are left alone.
+  Status convert(const SourceImage& in, Frame& out);
 
  private:
   cv::Mat decoded_;  // MJPEG decoding target, reused across frames of the same size
