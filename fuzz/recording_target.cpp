@@ -101,7 +101,7 @@ void read_every_event(const fs::path& dir, std::size_t file_size) {
       ++laser_events;
     } else {
       const auto& frame = std::get<replay::CameraFrame>(*event);
-      require(!replay::frame_header_problem(frame.header, frame.pixels.size()),
+      require(replay::check_frame_header(frame.header, frame.pixels.size()).ok(),
               "a returned frame is consistent");
       require(frame.pixels.size() == std::uint64_t{frame.header.stride} * frame.header.height,
               "a frame's pixels are stride x height bytes");

@@ -70,25 +70,25 @@ std::string_view to_string(LaserEventType type) {
   return "unknown";
 }
 
-std::optional<std::string> frame_header_problem(const FrameHeader& header, std::uint64_t pixel_bytes) {
+Status check_frame_header(const FrameHeader& header, std::uint64_t pixel_bytes) {
   const auto bpp = bytes_per_pixel(header.format);
   if (!bpp) {
-    return fmt::format("unknown pixel format 0x{:08x}", static_cast<std::uint32_t>(header.format));
+    return Error{fmt::format("unknown pixel format 0x{:08x}", static_cast<std::uint32_t>(header.format))};
   }
   if (header.width == 0 || header.height == 0) {
-    return fmt::format("empty frame size {}x{}", header.width, header.height);
+    return Error{fmt::format("empty frame size {}x{}", header.width, header.height)};
   }
   const std::uint64_t min_stride = std::uint64_t{header.width} * *bpp;
   if (header.stride < min_stride) {
-    return fmt::format("stride {} is less than width {} x {} bytes per pixel ({}) = {}", header.stride,
-                       header.width, *bpp, to_string(header.format), min_stride);
+    return Error{fmt::format("stride {} is less than width {} x {} bytes per pixel ({}) = {}", header.stride,
+                             header.width, *bpp, to_string(header.format), min_stride)};
   }
   const std::uint64_t expected = std::uint64_t{header.stride} * header.height;
   if (pixel_bytes != expected) {
-    return fmt::format("{} pixel bytes given, but stride {} x height {} = {}", pixel_bytes, header.stride,
-                       header.height, expected);
+    return Error{fmt::format("{} pixel bytes given, but stride {} x height {} = {}", pixel_bytes,
+                             header.stride, header.height, expected)};
   }
-  return std::nullopt;
+  return {};
 }
 
 }  // namespace ugvwatch::replay

@@ -102,8 +102,8 @@ struct RecordingReader::Impl {
       }
       const FrameHeader header = decode_frame_payload_header(record->payload, record->host_ns);
       const auto pixels = record->payload.subspan(kFramePayloadHeaderSize);
-      if (auto problem = frame_header_problem(header, pixels.size())) {
-        camera->reject(*record, fmt::format("frame {}: {}", header.sequence, *problem));
+      if (auto checked = check_frame_header(header, pixels.size()); !checked) {
+        camera->reject(*record, fmt::format("frame {}: {}", header.sequence, checked.error().message));
         continue;
       }
       camera_lookahead = CameraFrame{.header = header, .pixels = pixels};

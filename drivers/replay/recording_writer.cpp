@@ -189,8 +189,8 @@ Status RecordingWriter::append_frame(const FrameHeader& header, std::span<const 
     return Error{fmt::format("{}: no camera stream in this recording (it was not enabled at creation)",
                              dir_.string())};
   }
-  if (auto problem = frame_header_problem(header, pixels.size())) {
-    return camera_->reject(fmt::format("frame {}: {}", header.sequence, *problem));
+  if (auto checked = check_frame_header(header, pixels.size()); !checked) {
+    return camera_->reject(fmt::format("frame {}: {}", header.sequence, checked.error().message));
   }
   const auto frame_header = encode_frame_payload_header(header);
   const std::array<std::span<const std::byte>, 2> parts{std::span<const std::byte>(frame_header), pixels};

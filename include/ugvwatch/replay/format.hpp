@@ -7,6 +7,8 @@
 #include <string>
 #include <string_view>
 
+#include "ugvwatch/replay/result.hpp"
+
 namespace ugvwatch::replay {
 
 // The one format version this code writes and the newest it reads.
@@ -76,8 +78,8 @@ struct FrameHeader {
   friend bool operator==(const FrameHeader&, const FrameHeader&) = default;
 };
 
-// Why `header` cannot describe `pixel_bytes` bytes of pixels (unknown format, stride too small,
-// size mismatch), or nullopt when it does.
-std::optional<std::string> frame_header_problem(const FrameHeader& header, std::uint64_t pixel_bytes);
+// Whether `header` describes `pixel_bytes` bytes of pixels; the error says why not (unknown
+// format, stride too small, size mismatch).
+Status check_frame_header(const FrameHeader& header, std::uint64_t pixel_bytes);
 
 }  // namespace ugvwatch::replay
