@@ -3,8 +3,9 @@
 #include <charconv>
 #include <numbers>
 
-#include "ugvwatch/hokuyo/scip_codec.hpp"
 #include "ugvwatch/common/escape.hpp"
+#include "ugvwatch/common/result.hpp"
+#include "ugvwatch/hokuyo/scip_codec.hpp"
 
 namespace ugvwatch::hokuyo {
 
@@ -40,21 +41,16 @@ InfoParseResult parse_info_reply(const ScipResponse& reply) {
 namespace {
 
 template <typename T>
-bool parse_number(const std::map<std::string, std::string>& fields, const char* key, T& out,
-                  std::string& error) {
+Status parse_number(const std::map<std::string, std::string>& fields, const char* key, T& out) {
   const auto it = fields.find(key);
-  if (it == fields.end()) {
-    error = std::string("PP reply has no ") + key;
-    return false;
-  }
+  if (it == fields.end()) return error_message(std::string("PP reply has no ") + key);
   // SCAN is sometimes followed by a unit or comment ("2400" or "2400 rpm"); take the leading number.
   const auto& text = it->second;
   const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
   if (ec != std::errc() || ptr == text.data()) {
-    error = std::string("PP field ") + key + " is not a number: " + quote_bytes(text);
-    return false;
+    return error_message(std::string("PP field ") + key + " is not a number: " + quote_bytes(text));
   }
-  return true;
+  return {};
 }
 
 }  // namespace
@@ -68,12 +64,19 @@ ParametersParseResult parse_parameters(const ScipResponse& reply) {
   }
   SensorParameters p;
   if (const auto it = info.fields.find("MODL"); it != info.fields.end()) p.model = it->second;
-  std::string& e = result.error;
-  if (!parse_number(info.fields, "DMIN", p.min_range_mm, e) || !parse_number(info.fields, "DMAX", p.max_range_mm, e) ||
-      !parse_number(info.fields, "ARES", p.angular_resolution, e) ||
-      !parse_number(info.fields, "AMIN", p.first_step, e) || !parse_number(info.fields, "AMAX", p.last_step, e) ||
-      !parse_number(info.fields, "AFRT", p.front_step, e) || !parse_number(info.fields, "SCAN", p.rpm, e)) {
-    return result;
+  // All fields are read; the first one in this order that fails is the one reported.
+  const Status parsed[] = {parse_number(info.fields, "DMIN", p.min_range_mm),
+                           parse_number(info.fields, "DMAX", p.max_range_mm),
+                           parse_number(info.fields, "ARES", p.angular_resolution),
+                           parse_number(info.fields, "AMIN", p.first_step),
+                           parse_number(info.fields, "AMAX", p.last_step),
+                           parse_number(info.fields, "AFRT", p.front_step),
+                           parse_number(info.fields, "SCAN", p.rpm)};
+  for (const auto& field : parsed) {
+    if (!field) {
+      result.error = field.error_text();
+      return result;
+    }
   }
   if (p.angular_resolution <= 0 || p.last_step < p.first_step || p.rpm <= 0 || p.max_range_mm <= p.min_range_mm) {
     result.error = "PP values are inconsistent (ARES " + std::to_string(p.angular_resolution) + ", AMIN " +

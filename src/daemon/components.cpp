@@ -40,20 +40,15 @@ pipeline::DecisionSettings decision_settings(const config::Config& c) {
           {c.alarm.confirm_hits, c.alarm.confirm_scans, c.alarm.confirm_radius}};
 }
 
-std::optional<DetectionStages> make_detection_stages(const config::Config& config, bool camera_frames,
-                                                     std::string& error) {
+Result<DetectionStages> make_detection_stages(const config::Config& config, bool camera_frames) {
   DetectionStages stages;
   const auto model_search = wiring::locate_laser_model(config.laser_model.path);
-  if (!model_search.found) {
-    error = model_search.error("laser_model.path");
-    return std::nullopt;
-  }
+  if (!model_search.found) return error_message(model_search.error("laser_model.path"));
   try {
     stages.laser = std::make_unique<laser::LaserDetector>(laser::load_classifier(*model_search.found),
                                                           wiring::segmentation_params(config.segmentation));
   } catch (const std::exception& e) {
-    error = std::string("laser_model.path: ") + e.what();
-    return std::nullopt;
+    return error_message(std::string("laser_model.path: ") + e.what());
   }
   stages.model_path = model_search.found->string();
   stages.model_kind = laser::classifier_kind(stages.laser->classifier());
@@ -72,14 +67,13 @@ std::optional<DetectionStages> make_detection_stages(const config::Config& confi
                                                     std::max(0, config.pipeline.workers - 1));
       stages.frame_gate = FrameSizeGate{frame_size};
     } catch (const std::exception& e) {
-      error = std::string("vision: ") + e.what();
-      return std::nullopt;
+      return error_message(std::string("vision: ") + e.what());
     }
   }
   return stages;
 }
 
-std::optional<RecordingParts> open_recording(const config::Config& config, std::string& error) {
+Result<RecordingParts> open_recording(const config::Config& config) {
   RecordingParts parts;
   if (config.record.directory.empty()) return parts;
   const bool camera_configured = config.camera.backend != config::CameraBackend::none;
@@ -93,10 +87,7 @@ std::optional<RecordingParts> open_recording(const config::Config& config, std::
   ro.camera = camera_configured;
   ro.sync_interval = std::chrono::milliseconds(config.record.fsync_interval_ms);
   auto writer = replay::RecordingWriter::create(config.record.directory, manifest, ro);
-  if (!writer) {
-    error = "record.directory: " + writer.error().message;
-    return std::nullopt;
-  }
+  if (!writer) return error_message("record.directory: " + writer.error().message);
   parts.writer = std::make_unique<replay::RecordingWriter>(std::move(writer).value());
   parts.laser = std::make_unique<replay::LaserRecorder>(*parts.writer);
   if (camera_configured) {

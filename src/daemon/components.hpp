@@ -49,8 +49,7 @@ struct DetectionStages {
 };
 
 // `camera_frames`: whether frames will come (a camera is configured, or the replay has them).
-[[nodiscard]] std::optional<DetectionStages> make_detection_stages(const config::Config& config, bool camera_frames,
-                                                                   std::string& error);
+[[nodiscard]] Result<DetectionStages> make_detection_stages(const config::Config& config, bool camera_frames);
 
 // Writes the configured recording: the writer and the recorders the drivers feed. The writer is
 // held by pointer: the recorders keep a reference to it while the parts move.
@@ -60,7 +59,7 @@ struct RecordingParts {
   std::unique_ptr<camera::CameraRecorder> camera;
 };
 // Empty parts when record.directory is "".
-[[nodiscard]] std::optional<RecordingParts> open_recording(const config::Config& config, std::string& error);
+[[nodiscard]] Result<RecordingParts> open_recording(const config::Config& config);
 
 // Everything of one running daemon. Threads: the laser driver's and the camera's call
 // offer_scan/offer_frame and the state setters; the pipeline thread runs the sink (and, on

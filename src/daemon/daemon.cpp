@@ -104,7 +104,7 @@ void Daemon::request_reload() { reload_requested_ = true; }
 void Daemon::set_before_cycle_hook(std::function<void()> hook) { before_cycle_ = std::move(hook); }
 std::uint64_t Daemon::cycles() const { return cycles_.load(); }
 
-std::unique_ptr<Components> Daemon::build(const config::Config& config, std::string& error) {
+Result<std::unique_ptr<Components>> Daemon::build(const config::Config& config) {
   auto c = std::make_unique<Components>();
   c->config = config;
   c->replay = !options_.replay_directory.empty();
@@ -114,22 +114,16 @@ std::unique_ptr<Components> Daemon::build(const config::Config& config, std::str
   const bool camera_configured = config.camera.backend != config::CameraBackend::none;
   const bool replay_frames = c->replay && std::filesystem::exists(std::filesystem::path(options_.replay_directory) / "camera.rec");
   c->replay_frames = replay_frames;
-  auto stages = make_detection_stages(config, c->replay ? replay_frames : camera_configured, error);
-  if (!stages) return nullptr;
+  auto stages = make_detection_stages(config, c->replay ? replay_frames : camera_configured);
+  if (!stages) return stages.errors();
   c->set_laser_model(stages->model_path, stages->model_crc32);
   spdlog::info("laser model: {} ({}, crc32 {})", stages->model_path, stages->model_kind, stages->model_crc32);
 
   auto sender = output::UdpSender::open(wiring::sender_options(config.alarm));
-  if (!sender) {
-    error = "alarm.destinations: " + sender.error().message;
-    return nullptr;
-  }
+  if (!sender) return error_message("alarm.destinations: " + sender.error().message);
   c->publisher = std::make_unique<output::AlarmPublisher>(config.node.name, std::move(sender).value());
   auto fleet = Components::make_mqtt(config);
-  if (!fleet) {
-    error = fleet.error().message;
-    return nullptr;
-  }
+  if (!fleet) return error_message(fleet.error().message);
   c->mqtt = std::move(fleet).value();
   c->publisher->set_fleet_output(c->mqtt.get());
   c->sink = std::make_unique<AlarmSink>(config, *c->publisher, c->publisher_mutex);
@@ -137,10 +131,7 @@ std::unique_ptr<Components> Daemon::build(const config::Config& config, std::str
   // Odometry is a live input: a replay has none recorded, and tracks on replay stay robot-relative.
   if (!c->replay && config.tracking.enabled && !config.tracking.odometry.empty()) {
     auto odometry = OdometryInput::open(config.tracking.odometry);
-    if (!odometry) {
-      error = odometry.error().message;
-      return nullptr;
-    }
+    if (!odometry) return error_message(odometry.error().message);
     c->odometry = std::move(odometry).value();
     c->sink->set_odometry(c->odometry.get());
   }
@@ -151,19 +142,16 @@ std::unique_ptr<Components> Daemon::build(const config::Config& config, std::str
   if (before_cycle_) c->pipeline->set_before_cycle_hook(before_cycle_);
 
   if (c->replay) {
-    if (!start_replay(*c, error)) return nullptr;
+    if (auto started = start_replay(*c); !started) return started.errors();
     return c;
   }
 
-  auto recording = open_recording(config, error);
-  if (!recording) return nullptr;
-  c->recording = std::move(*recording);
+  auto recording = open_recording(config);
+  if (!recording) return recording.errors();
+  c->recording = std::move(recording).value();
   if (camera_configured) {
     auto made = c->make_camera(config, options_);
-    if (!made.ok()) {
-      error = "camera: " + made.error_text();
-      return nullptr;
-    }
+    if (!made.ok()) return error_message("camera: " + made.error_text());
     c->camera = std::move(made).value();
     c->set_camera_driver_state(SensorState::down, "opening the camera");  // until the first frames arrive
   }
@@ -171,12 +159,9 @@ std::unique_ptr<Components> Daemon::build(const config::Config& config, std::str
   return c;
 }
 
-bool Daemon::start_replay(Components& c, std::string& error) {
+Status Daemon::start_replay(Components& c) {
   auto replay = replay::LaserReplay::open(options_.replay_directory);
-  if (!replay) {
-    error = "--replay: " + replay.error().message;
-    return false;
-  }
+  if (!replay) return error_message("--replay: " + replay.error().message);
   const auto interval = static_cast<std::int64_t>(1e9 / c.config.alarm.heartbeat_hz);
   c.sink->set_replay_heartbeat(interval, [raw = &c](std::int64_t recorded_ns, output::HeartbeatMessage& hb) {
     raw->fill_heartbeat(hb, recorded_ns, true);
@@ -187,10 +172,7 @@ bool Daemon::start_replay(Components& c, std::string& error) {
   std::int64_t pass_ns = 0;
   if (options_.replay_passes > 1) {
     const auto span = recording_span_ns(options_.replay_directory);
-    if (!span) {
-      error = "--replay: " + span.error().message;
-      return false;
-    }
+    if (!span) return error_message("--replay: " + span.error().message);
     pass_ns = span.value() + 1'000'000'000;
   }
   const auto& dir = options_.replay_directory;
@@ -198,10 +180,7 @@ bool Daemon::start_replay(Components& c, std::string& error) {
   const auto passes = options_.replay_passes;
   if (c.replay_frames) {
     auto frames = camera::CameraReplay::open(dir);
-    if (!frames) {
-      error = "--replay: " + frames.error().message;
-      return false;
-    }
+    if (!frames) return error_message("--replay: " + frames.error().message);
     // The first frame's size is judged before anything runs, so that a replay's heartbeats do
     // not depend on how far its readers got; later frames pass the same gate.
     if (auto peek = camera::CameraReplay::open(dir)) {
@@ -240,7 +219,7 @@ bool Daemon::start_replay(Components& c, std::string& error) {
     raw->pipeline->end_of_input();
     raw->replay_done = true;
   });
-  return true;
+  return {};
 }
 
 void Daemon::tick(Components& c) {
@@ -273,13 +252,14 @@ pipeline::PipelineStats Daemon::pipeline_stats() const {
 
 int Daemon::run() {
   ServiceNotifier notifier;
-  std::string error;
-  components_ = build(config_, error);
-  if (!components_) {
+  auto built = build(config_);
+  if (!built) {
+    const std::string error = built.error_text();
     spdlog::critical("cannot start: {}", error);
     notifier.status("cannot start: " + error);
     return 1;
   }
+  components_ = std::move(built).value();
   components_->pipeline->start();
   if (components_->mqtt) components_->mqtt->start();
   if (components_->laser) components_->laser->start();

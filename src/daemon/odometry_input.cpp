@@ -5,6 +5,7 @@
 
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/common/logging.hpp"
+#include "ugvwatch/common/result.hpp"
 
 namespace ugvwatch::daemon {
 
@@ -14,20 +15,14 @@ namespace {
 constexpr double kMaxSpeedMps = 30.0;
 constexpr double kMaxYawRateRps = 10.0;
 
-std::optional<double> bounded_number(const nlohmann::json& object, const char* key, double bound, std::string& problem) {
+Result<double> bounded_number(const nlohmann::json& object, const char* key, double bound) {
   const auto it = object.find(key);
-  if (it == object.end()) {
-    problem = std::string("\"") + key + "\" is missing";
-    return std::nullopt;
-  }
-  if (!it->is_number()) {
-    problem = std::string("\"") + key + "\" is not a number";
-    return std::nullopt;
-  }
+  if (it == object.end()) return error_message(std::string("\"") + key + "\" is missing");
+  if (!it->is_number()) return error_message(std::string("\"") + key + "\" is not a number");
   const double value = it->get<double>();
   if (!std::isfinite(value) || std::abs(value) > bound) {
-    problem = std::string("\"") + key + "\" is outside [-" + std::to_string(bound) + ", " + std::to_string(bound) + "]";
-    return std::nullopt;
+    return error_message(std::string("\"") + key + "\" is outside [-" + std::to_string(bound) + ", " +
+                         std::to_string(bound) + "]");
   }
   return value;
 }
@@ -47,10 +42,16 @@ OdometryParse parse_odometry(std::string_view datagram) {
     return out;
   }
   OdometrySample sample;
-  const auto v = bounded_number(root, "v", kMaxSpeedMps, out.problem);
-  if (!v) return out;
-  const auto w = bounded_number(root, "w", kMaxYawRateRps, out.problem);
-  if (!w) return out;
+  const auto v = bounded_number(root, "v", kMaxSpeedMps);
+  if (!v) {
+    out.problem = v.error_text();
+    return out;
+  }
+  const auto w = bounded_number(root, "w", kMaxYawRateRps);
+  if (!w) {
+    out.problem = w.error_text();
+    return out;
+  }
   sample.speed_mps = *v;
   sample.yaw_rate_rps = *w;
   out.sample = sample;

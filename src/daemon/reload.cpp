@@ -88,37 +88,38 @@ struct NewParts {
   std::unique_ptr<camera::Camera> camera;
 };
 
-// Builds what `plan` needs into `parts`; returns why it could not ("" when all is built).
-std::string build_parts(Components& c, const config::Config& next, const ReloadPlan& plan,
-                        const DaemonOptions& options, NewParts& parts) {
-  std::string error;
+// Builds what `plan` needs into `parts`, or says why it could not.
+Status build_parts(Components& c, const config::Config& next, const ReloadPlan& plan,
+                   const DaemonOptions& options, NewParts& parts) {
   if (plan.stages) {
     const bool camera_frames = c.replay ? c.replay_frames : next.camera.backend != config::CameraBackend::none;
-    parts.stages = make_detection_stages(next, camera_frames, error);
-    if (!parts.stages) return error;
+    auto stages = make_detection_stages(next, camera_frames);
+    if (!stages) return stages.errors();
+    parts.stages = std::move(stages).value();
   }
   if (plan.output) {
     auto opened = output::UdpSender::open(wiring::sender_options(next.alarm));
-    if (!opened) return "alarm.destinations: " + opened.error().message;
+    if (!opened) return error_message("alarm.destinations: " + opened.error().message);
     parts.sender = std::move(opened).value();
   }
   if (plan.mqtt) {
     auto made = Components::make_mqtt(next);
-    if (!made) return made.error().message;
+    if (!made) return error_message(made.error().message);
     parts.mqtt = std::move(made).value();
   }
   if (plan.odometry && next.tracking.enabled && !next.tracking.odometry.empty()) {
     auto opened = OdometryInput::open(next.tracking.odometry);
-    if (!opened) return opened.error().message;
+    if (!opened) return error_message(opened.error().message);
     parts.odometry = std::move(opened).value();
   }
   if (plan.recording) {
-    parts.recording = open_recording(next, error);
-    if (!parts.recording) return error;
+    auto recording = open_recording(next);
+    if (!recording) return recording.errors();
+    parts.recording = std::move(recording).value();
   }
   if (plan.camera && next.camera.backend != config::CameraBackend::none) {
     auto made = c.make_camera(next, options);
-    if (!made.ok()) return "camera: " + made.error_text();
+    if (!made.ok()) return error_message("camera: " + made.error_text());
     parts.camera = std::move(made).value();
   }
   return {};
@@ -217,7 +218,8 @@ std::string Daemon::reload() {
   const auto plan = plan_reload(changes, c.replay);
 
   NewParts parts;
-  if (const auto error = build_parts(c, next, plan, options_, parts); !error.empty()) {
+  if (const auto built = build_parts(c, next, plan, options_, parts); !built) {
+    const std::string error = built.error_text();
     spdlog::error("reload failed: {}; the running configuration stays", error);
     return "running; reload failed: " + heartbeat_reason(error);
   }

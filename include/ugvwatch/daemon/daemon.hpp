@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "ugvwatch/camera/camera.hpp"
+#include "ugvwatch/common/result.hpp"
 #include "ugvwatch/config/config.hpp"
 #include "ugvwatch/daemon/cycle_observer.hpp"
 #include "ugvwatch/pipeline/pipeline.hpp"
@@ -62,9 +63,9 @@ class Daemon {
   [[nodiscard]] pipeline::PipelineStats pipeline_stats() const;
 
  private:
-  std::unique_ptr<Components> build(const config::Config& config, std::string& error);
+  Result<std::unique_ptr<Components>> build(const config::Config& config);
   // --replay: the threads that read the recording's laser (and camera) streams into the pipeline.
-  bool start_replay(Components& c, std::string& error);
+  Status start_replay(Components& c);
   // Applies the configuration file again, each change by its scope (docs/configuration.md);
   // returns the status line for systemd.
   std::string reload();
