@@ -6,18 +6,18 @@
 #include <atomic>
 #include <memory>
 #include <mutex>
+#include <opencv2/core/types.hpp>
 #include <optional>
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <opencv2/core/types.hpp>
 
 #include "alarm_sink.hpp"
 #include "odometry_input.hpp"
 #include "ugvwatch/camera/camera.hpp"
 #include "ugvwatch/camera/camera_recorder.hpp"
 #include "ugvwatch/common/repeat_limiter.hpp"
+#include "ugvwatch/common/result.hpp"
 #include "ugvwatch/config/config.hpp"
 #include "ugvwatch/daemon/daemon.hpp"
 #include "ugvwatch/hokuyo/hokuyo_driver.hpp"
@@ -49,8 +49,7 @@ struct DetectionStages {
 };
 
 // `camera_frames`: whether frames will come (a camera is configured, or the replay has them).
-[[nodiscard]] std::optional<DetectionStages> make_detection_stages(const config::Config& config, bool camera_frames,
-                                                                   std::string& error);
+[[nodiscard]] Result<DetectionStages> make_detection_stages(const config::Config& config, bool camera_frames);
 
 // Writes the configured recording: the writer and the recorders the drivers feed. The writer is
 // held by pointer: the recorders keep a reference to it while the parts move.
@@ -60,7 +59,7 @@ struct RecordingParts {
   std::unique_ptr<camera::CameraRecorder> camera;
 };
 // Empty parts when record.directory is "".
-[[nodiscard]] std::optional<RecordingParts> open_recording(const config::Config& config, std::string& error);
+[[nodiscard]] Result<RecordingParts> open_recording(const config::Config& config);
 
 // Everything of one running daemon. Threads: the laser driver's and the camera's call
 // offer_scan/offer_frame and the state setters; the pipeline thread runs the sink (and, on
@@ -139,7 +138,8 @@ struct Components {
 
   // The live sensors, fed to the pipeline and to the recorders (not started).
   void make_laser_driver(const config::Config& settings);
-  [[nodiscard]] camera::CameraOrError make_camera(const config::Config& settings, const DaemonOptions& options);
+  [[nodiscard]] Result<std::unique_ptr<camera::Camera>> make_camera(const config::Config& settings,
+                                                                    const DaemonOptions& options);
 
   // The fleet output a configuration asks for (null when mqtt.url is ""), not started.
   [[nodiscard]] static output::Result<std::unique_ptr<mqtt::MqttOutput>> make_mqtt(const config::Config& settings);
