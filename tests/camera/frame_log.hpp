@@ -40,6 +40,19 @@ class FrameLog {
     std::lock_guard lock(mutex_);
     return states_.empty() ? SensorState::off : states_.back().first;
   }
+  // Whether `state` was reported at or after the `from`-th report: what the driver said, where
+  // state() is only what it says at the moment of asking (a loaded machine can make a streaming
+  // camera "stale" for a moment).
+  bool reported(SensorState state, std::size_t from = 0) {
+    std::lock_guard lock(mutex_);
+    for (std::size_t i = from; i < states_.size(); ++i)
+      if (states_[i].first == state) return true;
+    return false;
+  }
+  std::size_t report_count() {
+    std::lock_guard lock(mutex_);
+    return states_.size();
+  }
   std::string last_reason() {
     std::lock_guard lock(mutex_);
     return states_.empty() ? std::string() : states_.back().second;

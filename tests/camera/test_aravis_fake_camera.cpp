@@ -66,7 +66,7 @@ TEST_CASE("camera: aravis streams from the fake GigE camera, notices it die and 
   cam.start();
 
   REQUIRE(test::wait_for([&] { return log.frame_count() >= 10; }, 20s));
-  CHECK(cam.state() == SensorState::ok);
+  CHECK(log.reported(SensorState::ok));
   check_ordered(log.frames());
 
   // The camera dies: the driver reports it down within a bounded time, and keeps trying.
@@ -79,10 +79,11 @@ TEST_CASE("camera: aravis streams from the fake GigE camera, notices it die and 
 
   // It comes back: the driver finds it again by itself and frames flow.
   const auto before = log.frame_count();
+  const auto reports_before = log.report_count();
   fake = std::make_unique<testing::ChildProcess>(command, testing::ChildProcess::Output::discard);
   REQUIRE(fake->started());
   REQUIRE(test::wait_for([&] { return log.frame_count() >= before + 10; }, 30s));
-  CHECK(cam.state() == SensorState::ok);
+  CHECK(log.reported(SensorState::ok, reports_before));
   CHECK(cam.counters().reconnects >= 1);
   cam.stop();
   fake->kill();
@@ -126,17 +127,20 @@ TEST_CASE("camera: a frame callback that throws leaves the aravis driver down wi
 
   // Before, the exception left the driver thread and std::terminate ended the process.
   REQUIRE(test::wait_for([&] { return calls >= 5; }, 20s));
+  std::size_t failed_at = 0;
   REQUIRE(test::wait_for(
       [&] {
         const auto states = log.states();
-        return std::any_of(states.begin(), states.end(), [](const auto& s) {
+        const auto failed = std::find_if(states.begin(), states.end(), [](const auto& s) {
           return s.first == SensorState::down && s.second == "aravis: driver failed: consumer failed on frame 5";
         });
+        failed_at = static_cast<std::size_t>(failed - states.begin());
+        return failed != states.end();
       },
       5s));
   // Then it opens the camera again by itself and frames flow.
   REQUIRE(test::wait_for([&] { return log.frame_count() >= 15; }, 20s));
-  CHECK(cam.state() == SensorState::ok);
+  CHECK(log.reported(SensorState::ok, failed_at + 1));
   cam.stop();
   fake.kill();
   const auto frames = log.frames();
