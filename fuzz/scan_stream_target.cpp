@@ -41,7 +41,7 @@ constexpr std::array<SentScan, 8> kSentScans = {{
 constexpr std::string_view kHandshake =
     "SCIP2.0\nQT;fz\nVV;fz\nPP;fz\nII;fz\nTM0;fz\nTM1;fz\nTM2;fz\nBM;fz\n";
 
-constexpr std::int64_t kStartNs = 1'765'700'000'000'000'000;
+constexpr std::int64_t kStreamStartNs = 1'765'700'000'000'000'000;
 constexpr std::int64_t kNsPerChunk = 1'000'000;
 
 // splitmix64: fragment sizes that are cheap, deterministic and spread over every size class.
@@ -79,7 +79,7 @@ void fuzz_scan_stream(Input input) {
   const auto expected_values = static_cast<std::size_t>((sent.end_step - sent.start_step) / cluster + 1);
   const std::uint32_t value_limit = 1u << (6 * sent.encoding_width);
 
-  std::int64_t now_ns = kStartNs;
+  std::int64_t now_ns = kStreamStartNs;
   std::uint64_t delivered = 0;
   std::optional<std::int64_t> last_device_ms;
   hokuyo::ScanStream* stream_ptr = nullptr;

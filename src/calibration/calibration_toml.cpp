@@ -1,10 +1,9 @@
 #include "ugvwatch/calibration/calibration_toml.hpp"
 
-#include <array>
-#include <charconv>
 #include <cmath>
 
 #include "ugvwatch/calibration/error.hpp"
+#include "ugvwatch/common/number_text.hpp"
 
 namespace ugvwatch::calibration {
 namespace {
@@ -26,9 +25,7 @@ std::string comment_lines(std::string_view comment) {
 std::string toml_float(double value) {
   if (!std::isfinite(value)) throw CalibrationError("a calibration result is not finite: nothing is written");
   if (value == 0.0) value = 0.0;  // no "-0.0"
-  std::array<char, 64> buffer{};
-  const auto [end, ec] = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
-  std::string text(buffer.data(), end);
+  std::string text = shortest_text(value);
   if (text.find_first_of(".e") == std::string::npos) text += ".0";
   return text;
 }

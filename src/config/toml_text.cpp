@@ -1,18 +1,17 @@
 #include "toml_text.hpp"
 
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
+
+#include "ugvwatch/common/number_text.hpp"
 
 namespace ugvwatch::config::detail {
 
 std::string plain_number(double value) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  std::array<char, 64> buffer{};
-  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
-  return {buffer.data(), result.ptr};
+  return shortest_text(value);
 }
 
 std::string toml_float(double value) {

@@ -7,15 +7,11 @@
 #include <stdexcept>
 
 #include "ugvwatch/evaluation/plot.hpp"
+#include "ugvwatch/sim/scenarios.hpp"
 
 namespace ugvwatch::evaluation {
 
 namespace {
-
-std::string scenario_title(const std::string& scene) {
-  const auto kind = sim::scenario_from_string(scene);
-  return kind ? std::string(sim::title(*kind)) : scene;
-}
 
 std::string paper_reference(std::optional<sim::ScenarioKind> kind) {
   if (kind == sim::ScenarioKind::gym_moving) return " (the paper's Table 7, Fig. 8)";
@@ -58,7 +54,7 @@ void add_det(Report& report, const std::filesystem::path& out_dir, const std::st
     }
     DetPlot plot;
     plot.title =
-        fmt::format("DET, {}, {} projection (simulated)", scenario_title(scene), method_name(e.method));
+        fmt::format("DET, {}, {} projection (simulated)", sim::scene_title(scene), method_name(e.method));
     for (const FusionDetector d : kFusionDetectors) {
       std::vector<DetPoint> curve =
           det_curve(e.seen_probabilities[static_cast<std::size_t>(d)], e.seen_labels);
@@ -79,7 +75,7 @@ void add_scenario(Report& report, const std::filesystem::path& out_dir, const Fu
                   double threshold) {
   const std::string& scene = data.run.scene;
   const std::optional<sim::ScenarioKind> kind = sim::scenario_from_string(scene);
-  report.heading(3, scenario_title(scene) + paper_reference(kind));
+  report.heading(3, sim::scene_title(scene) + paper_reference(kind));
   std::vector<FusionEvaluation> evaluations;
   for (const config::RoiMethod m : kRoiMethods)
     evaluations.push_back(evaluate_fusion(data.samples, m, threshold));

@@ -6,15 +6,11 @@
 #include "ugvwatch/evaluation/metrics.hpp"
 #include "ugvwatch/evaluation/plot.hpp"
 #include "ugvwatch/laser/laser_detector.hpp"
+#include "ugvwatch/sim/scenarios.hpp"
 
 namespace ugvwatch::evaluation {
 
 namespace {
-
-std::string scenario_title(const std::string& scene) {
-  const auto kind = sim::scenario_from_string(scene);
-  return kind ? std::string(sim::title(*kind)) : scene;
-}
 
 Table det_summary_table(const std::string& name,
                         const std::vector<std::pair<std::string, std::vector<DetPoint>>>& curves) {
@@ -54,11 +50,11 @@ void add_scenario_tables(Report& report, const std::filesystem::path& out_dir,
     const LaserDataset data = build_simulated_dataset(std::span(&run, 1), plan.segmentation, progress);
     const FeatureSetComparison cmp =
         compare_feature_sets(data, kAllFeatureSets, plan.boosting, plan.cv, progress);
-    report.heading(3, scenario_title(run.scene));
+    report.heading(3, sim::scene_title(run.scene));
     report.table(table2("table2_" + key, run.describe(), cmp, kind));
 
     DetPlot det;
-    det.title = "DET, " + scenario_title(run.scene) + " (simulated, cross-validated)";
+    det.title = "DET, " + sim::scene_title(run.scene) + " (simulated, cross-validated)";
     std::vector<std::pair<std::string, std::vector<DetPoint>>> curves;
     for (const auto& r : cmp.results) {
       curves.emplace_back(paper_column_name(r.set), det_curve(r.held_out_scores, cmp.labels));
@@ -74,7 +70,8 @@ void add_scenario_tables(Report& report, const std::filesystem::path& out_dir,
       std::vector<double> probabilities;
       const laser::FeatureMatrix x = data.features(plan.model->feature_set());
       for (std::size_t i = 0; i < x.rows(); ++i) probabilities.push_back(plan.model->probability(x.row(i)));
-      reliability.push_back({scenario_title(run.scene), reliability_bins(probabilities, data.labels(), 10)});
+      reliability.push_back(
+          {sim::scene_title(run.scene), reliability_bins(probabilities, data.labels(), 10)});
     }
   }
 }

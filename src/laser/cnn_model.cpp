@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "ugvwatch/common/escape.hpp"
+#include "ugvwatch/common/number_text.hpp"
 #include "ugvwatch/laser/model_io.hpp"
 
 namespace ugvwatch::laser {
@@ -111,12 +112,6 @@ bool operator==(const CnnModel& a, const CnnModel& b) {
 
 namespace {
 
-std::string format_double(double v) {
-  char buf[64];
-  const auto result = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, result.ptr);
-}
-
 class HeaderReader {
  public:
   HeaderReader(std::string source) : source_(std::move(source)) {}
@@ -155,14 +150,14 @@ void write_cnn_model(std::ostream& out, const CnnModel& model) {
   const CnnModelInfo& i = model.info();
   out << kCnnModelFileMagic << ' ' << kCnnModelFileVersion << '\n'
       << "form " << cutout_form_name(i.form) << '\n'
-      << "cutout_width_m " << format_double(i.cutout.width_m) << '\n'
-      << "cutout_depth_m " << format_double(i.cutout.depth_m) << '\n'
+      << "cutout_width_m " << shortest_text(i.cutout.width_m) << '\n'
+      << "cutout_depth_m " << shortest_text(i.cutout.depth_m) << '\n'
       << "cutout_points " << i.cutout.points << '\n'
-      << "platt_a " << format_double(i.platt.a) << '\n'
-      << "platt_b " << format_double(i.platt.b) << '\n';
+      << "platt_a " << shortest_text(i.platt.a) << '\n'
+      << "platt_b " << shortest_text(i.platt.b) << '\n';
   if (i.form == CutoutForm::point) {
     out << "vote_stride " << i.voting.stride << '\n'
-        << "vote_group_radius_m " << format_double(i.voting.group_radius_m) << '\n';
+        << "vote_group_radius_m " << shortest_text(i.voting.group_radius_m) << '\n';
   }
   if (!i.trainer.empty()) out << "trainer " << i.trainer << '\n';
   out << "onnx_bytes " << model.onnx().size() << '\n';

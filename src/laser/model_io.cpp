@@ -9,8 +9,6 @@
 // Blank lines and lines starting with '#' are ignored.
 #include "ugvwatch/laser/model_io.hpp"
 
-#include "ugvwatch/common/escape.hpp"
-
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -20,16 +18,13 @@
 #include <sstream>
 #include <vector>
 
+#include "ugvwatch/common/escape.hpp"
+#include "ugvwatch/common/number_text.hpp"
+
 namespace ugvwatch::laser {
 namespace {
 
 constexpr int kMaxTreeDepth = 32;
-
-std::string format_double(double v) {
-  char buf[64];
-  const auto result = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, result.ptr);
-}
 
 std::vector<std::string_view> split_tokens(std::string_view line) {
   std::vector<std::string_view> tokens;
@@ -126,10 +121,10 @@ class TreeParser {
 void write_tree(std::ostream& out, const std::vector<TreeNode>& nodes, std::size_t n) {
   const TreeNode& node = nodes[n];
   if (node.is_leaf()) {
-    out << " leaf " << format_double(node.value);
+    out << " leaf " << shortest_text(node.value);
     return;
   }
-  out << " split " << node.feature << ' ' << format_double(node.threshold);
+  out << " split " << node.feature << ' ' << shortest_text(node.threshold);
   write_tree(out, nodes, static_cast<std::size_t>(node.left));
   write_tree(out, nodes, static_cast<std::size_t>(node.right));
 }
@@ -151,8 +146,8 @@ void write_model(std::ostream& out, const Model& model) {
   out << kModelFileMagic << ' ' << kModelFileVersion << '\n';
   out << "feature_set " << to_string(model.feature_set()) << '\n';
   out << "rounds " << model.classifier().learners().size() << '\n';
-  out << "platt_a " << format_double(model.platt().a) << '\n';
-  out << "platt_b " << format_double(model.platt().b) << '\n';
+  out << "platt_a " << shortest_text(model.platt().a) << '\n';
+  out << "platt_b " << shortest_text(model.platt().b) << '\n';
   out << "used_features";
   for (const std::size_t f : model.used_features().indices()) out << ' ' << f;
   out << '\n';

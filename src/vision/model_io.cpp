@@ -20,22 +20,11 @@
 #include <vector>
 
 #include "ugvwatch/common/escape.hpp"
+#include "ugvwatch/common/number_text.hpp"
 #include "ugvwatch/vision/hog_classifier.hpp"
 
 namespace ugvwatch::vision {
 namespace {
-
-std::string format_number(double v) {
-  char buf[64];
-  const auto result = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, result.ptr);
-}
-
-std::string format_number(float v) {
-  char buf[64];
-  const auto result = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, result.ptr);
-}
 
 std::vector<std::string_view> split_tokens(std::string_view line) {
   std::vector<std::string_view> tokens;
@@ -112,13 +101,13 @@ void write_svm_model(std::ostream& out, const SvmModel& model) {
   validate(model);
   out << kVisionModelMagic << ' ' << kVisionModelVersion << '\n';
   out << "window " << hog_window_size.width << ' ' << hog_window_size.height << '\n';
-  out << "bias " << format_number(model.bias) << '\n';
-  out << "platt " << format_number(model.platt.a) << ' ' << format_number(model.platt.b) << '\n';
-  out << "true_negative_rate " << format_number(model.true_negative_rate) << '\n';
+  out << "bias " << shortest_text(model.bias) << '\n';
+  out << "platt " << shortest_text(model.platt.a) << ' ' << shortest_text(model.platt.b) << '\n';
+  out << "true_negative_rate " << shortest_text(model.true_negative_rate) << '\n';
   out << "weights " << model.weights.size() << '\n';
   // One line per HOG cell histogram (nine orientation bins) keeps the file readable.
   for (std::size_t i = 0; i < model.weights.size(); ++i) {
-    out << format_number(model.weights[i])
+    out << shortest_text(model.weights[i])
         << ((i + 1) % hog_bins == 0 || i + 1 == model.weights.size() ? '\n' : ' ');
   }
   out << "end\n";
@@ -174,7 +163,7 @@ SvmModel read_svm_model(std::istream& in, std::string_view source_name) {
       reader.expect_count(tokens, 1);
       tnr = reader.number<double>(tokens[1], "true_negative_rate");
       if (!(*tnr > 0.0 && *tnr < 1.0))
-        reader.fail("true_negative_rate must lie in (0, 1), got " + format_number(*tnr));
+        reader.fail("true_negative_rate must lie in (0, 1), got " + shortest_text(*tnr));
     } else if (key == "weights") {
       once(weights_seen);
       reader.expect_count(tokens, 1);

@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int kWidth = 16, kHeight = 8;
+constexpr int kRecordedWidth = 16, kRecordedHeight = 8;
 constexpr std::int64_t kInterval = 100'000'000;       // 10 fps as recorded
 constexpr std::int64_t kExposureToArrival = 5'000'000;
 // Recorded seqs: 5 is missing (a frame the camera lost when it was recorded).
@@ -36,11 +36,16 @@ void write_recording(const fs::path& dir) {
   auto writer = replay::RecordingWriter::create(dir, manifest, options);
   REQUIRE(writer.ok());
   for (const auto seq : kSeqs) {
-    std::vector<std::uint8_t> pixels(kWidth * kHeight, static_cast<std::uint8_t>(seq * 11));
+    std::vector<std::uint8_t> pixels(kRecordedWidth * kRecordedHeight, static_cast<std::uint8_t>(seq * 11));
     std::memcpy(pixels.data(), &seq, sizeof seq);
     const std::int64_t received = 1'000'000'000 + static_cast<std::int64_t>(seq) * kInterval;
-    replay::FrameHeader h{seq, received - kExposureToArrival, received, kWidth, kHeight, replay::PixelFormat::mono8,
-                          kWidth};
+    replay::FrameHeader h{seq,
+                          received - kExposureToArrival,
+                          received,
+                          kRecordedWidth,
+                          kRecordedHeight,
+                          replay::PixelFormat::mono8,
+                          kRecordedWidth};
     REQUIRE(writer->append_frame(h, std::as_bytes(std::span(pixels))).ok());
   }
   REQUIRE(writer->close().ok());
@@ -73,8 +78,8 @@ TEST_CASE("recorded camera: frames paced by their recorded arrival, stamped now,
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const auto& f = frames[i];
     INFO("frame " << i);
-    CHECK(f.width == kWidth);
-    CHECK(f.height == kHeight);
+    CHECK(f.width == kRecordedWidth);
+    CHECK(f.height == kRecordedHeight);
     CHECK(burned_in(f) == kSeqs[i % kSeqs.size()]);  // the recording's order, over and over
     CHECK(f.received_ns >= started);
     CHECK(f.host_ns == f.received_ns - kExposureToArrival);

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "camera_scene.hpp"
 #include "daemon_rig.hpp"
 #include "support/temp_dir.hpp"
 #include "ugvwatch/camera/simulated_camera.hpp"
@@ -17,10 +18,6 @@ using namespace std::chrono_literals;
 
 namespace {
 
-constexpr auto kScene = sim::ScenarioKind::gym_static;
-constexpr std::uint64_t kSeed = 4;
-// Where the scene's walker crosses in front of the robot, inside the camera's view, for 6 s.
-constexpr std::int64_t kSceneStartNs = 30'000'000'000;
 constexpr double kFps = 30.0;
 
 std::shared_ptr<const vision::synthesis::SpriteLibrary> sprites() {
@@ -45,17 +42,20 @@ TEST_CASE("daemon: laser and simulated camera, paired, classified and fused into
   const auto renderer = std::make_shared<sim::SceneFrameRenderer>(config.calibration, config.camera.width,
                                                                   config.camera.height, sprites());
   const auto boot_ns = realtime_ns();
-  sim::SimulatedSensor sensor({}, std::make_unique<sim::SceneScanSource>(kScene, kSeed, kSceneStartNs));
+  sim::SimulatedSensor sensor(
+      {}, std::make_unique<sim::SceneScanSource>(testing::kCameraScene, testing::kCameraSceneSeed,
+                                                 testing::kCameraSceneStartNs));
   sensor.start();
   config.laser.address.endpoint.port = sensor.port();
 
-  auto scene = std::make_shared<sim::SceneSimulator>(kScene, kSeed);
+  auto scene = std::make_shared<sim::SceneSimulator>(testing::kCameraScene, testing::kCameraSceneSeed);
   daemon::DaemonOptions options;
   options.camera_factory = [&](camera::CameraCallbacks callbacks) -> std::unique_ptr<camera::Camera> {
     return std::make_unique<camera::SimulatedCamera>(
         kFps,
         [renderer, scene, boot_ns](std::int64_t exposure_ns, Frame& frame) {
-          const auto truth = scene->scan_at(kSceneStartNs + std::max<std::int64_t>(0, exposure_ns - boot_ns));
+          const auto truth =
+              scene->scan_at(testing::kCameraSceneStartNs + std::max<std::int64_t>(0, exposure_ns - boot_ns));
           renderer->render(truth, frame.seq, frame);
         },
         std::move(callbacks));
@@ -107,7 +107,9 @@ TEST_CASE("daemon: laser and simulated camera, paired, classified and fused into
 
 TEST_CASE("daemon: a camera that is not there leaves the daemon laser-only with camera down", "[daemon][e2e][camera]") {
   testing::UdpCollector alarms;
-  sim::SimulatedSensor sensor({}, std::make_unique<sim::SceneScanSource>(kScene, kSeed, kSceneStartNs));
+  sim::SimulatedSensor sensor(
+      {}, std::make_unique<sim::SceneScanSource>(testing::kCameraScene, testing::kCameraSceneSeed,
+                                                 testing::kCameraSceneStartNs));
   sensor.start();
   // A GigE Vision camera at a loopback address where nothing answers.
   testing::DaemonThread daemon({}, testing::daemon_config(sensor.port(), alarms.port(),
@@ -140,21 +142,24 @@ TEST_CASE("daemon: camera.backend = \"replay\" plays a recording's frames beside
   const auto defaults = testing::daemon_config(1, 1);
   const auto renderer = std::make_shared<sim::SceneFrameRenderer>(defaults.calibration, defaults.camera.width,
                                                                   defaults.camera.height, sprites());
-  auto scene = std::make_shared<sim::SceneSimulator>(kScene, kSeed);
+  auto scene = std::make_shared<sim::SceneSimulator>(testing::kCameraScene, testing::kCameraSceneSeed);
   sim::SynthesisOptions recorded;
-  recorded.scene = kScene;
-  recorded.seed = kSeed;
+  recorded.scene = testing::kCameraScene;
+  recorded.seed = testing::kCameraSceneSeed;
   recorded.seconds = 5.0;
   recorded.camera_fps = kFps;
   recorded.render_frame = [&](std::int64_t scene_ns, Frame& frame) {
-    renderer->render(scene->scan_at(kSceneStartNs + scene_ns), static_cast<std::uint64_t>(scene_ns), frame);
+    renderer->render(scene->scan_at(testing::kCameraSceneStartNs + scene_ns),
+                     static_cast<std::uint64_t>(scene_ns), frame);
   };
   const auto counts = sim::synthesize_recording(dir, recorded);
   REQUIRE(counts);
   REQUIRE(counts.value().frames > 100);
 
   testing::UdpCollector alarms;
-  sim::SimulatedSensor sensor({}, std::make_unique<sim::SceneScanSource>(kScene, kSeed, kSceneStartNs));
+  sim::SimulatedSensor sensor(
+      {}, std::make_unique<sim::SceneScanSource>(testing::kCameraScene, testing::kCameraSceneSeed,
+                                                 testing::kCameraSceneStartNs));
   sensor.start();
   testing::DaemonThread daemon({}, testing::daemon_config(sensor.port(), alarms.port(),
                                                           {"camera.backend=\"replay\"", "camera.fps=30.0",

@@ -3,9 +3,9 @@
 // pedestrians composited in → the daemon's own Aravis backend discovers and streams it, pairs the
 // frames with the scans, runs the vision module and fuses → UDP datagrams.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
+#include "camera_scene.hpp"
 #include "daemon_rig.hpp"
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/sim/fake_gige_camera.hpp"
@@ -15,11 +15,6 @@ using namespace ugvwatch;
 using namespace std::chrono_literals;
 
 namespace {
-
-constexpr auto kScene = sim::ScenarioKind::gym_static;
-constexpr std::uint64_t kSeed = 4;
-// Where the scene's walker crosses in front of the robot, inside the camera's view.
-constexpr std::int64_t kSceneStartNs = 30'000'000'000;
 
 // The camera's view of the scene, with its sprites made before any scene time starts.
 std::shared_ptr<const sim::SceneFrameRenderer> scene_renderer(const config::Config& config) {
@@ -41,12 +36,15 @@ TEST_CASE("daemon: a GigE Vision camera on the loopback, streamed by the Aravis 
   auto config = testing::daemon_config(
       1, alarms.port(), {"camera.backend=\"aravis\"", "camera.id=\"127.0.0.1\"", "camera.fps=20.0"});
   const auto renderer = scene_renderer(config);
-  sim::SimulatedSensor sensor({}, std::make_unique<sim::SceneScanSource>(kScene, kSeed, kSceneStartNs));
+  sim::SimulatedSensor sensor(
+      {}, std::make_unique<sim::SceneScanSource>(testing::kCameraScene, testing::kCameraSceneSeed,
+                                                 testing::kCameraSceneStartNs));
   const auto epoch_ns = realtime_ns();
   sensor.start();
   config.laser.address.endpoint.port = sensor.port();
-  sim::FakeGigECamera camera("127.0.0.1", std::make_unique<sim::SceneSimulator>(kScene, kSeed), renderer, epoch_ns,
-                             kSceneStartNs);
+  sim::FakeGigECamera camera(
+      "127.0.0.1", std::make_unique<sim::SceneSimulator>(testing::kCameraScene, testing::kCameraSceneSeed),
+      renderer, epoch_ns, testing::kCameraSceneStartNs);
 
   testing::DaemonThread daemon({}, config);
   daemon.start();
@@ -92,13 +90,16 @@ TEST_CASE("daemon: a GigE camera that vanishes leaves the daemon laser-only, and
                                        {"camera.backend=\"aravis\"", "camera.id=\"127.0.0.1\"", "camera.fps=20.0",
                                         "alarm.heartbeat_hz=5.0", "alarm.send_empty=true"});
   const auto renderer = scene_renderer(config);
-  sim::SimulatedSensor sensor({}, std::make_unique<sim::SceneScanSource>(kScene, kSeed, kSceneStartNs));
+  sim::SimulatedSensor sensor(
+      {}, std::make_unique<sim::SceneScanSource>(testing::kCameraScene, testing::kCameraSceneSeed,
+                                                 testing::kCameraSceneStartNs));
   const auto epoch_ns = realtime_ns();
   sensor.start();
   config.laser.address.endpoint.port = sensor.port();
   const auto make_camera = [&] {
     return std::make_unique<sim::FakeGigECamera>(
-        "127.0.0.1", std::make_unique<sim::SceneSimulator>(kScene, kSeed), renderer, epoch_ns, kSceneStartNs);
+        "127.0.0.1", std::make_unique<sim::SceneSimulator>(testing::kCameraScene, testing::kCameraSceneSeed),
+        renderer, epoch_ns, testing::kCameraSceneStartNs);
   };
   auto camera = make_camera();
 

@@ -10,6 +10,7 @@
 
 #include "aravis/gvcp_probe.hpp"
 #include "camera/wait_for.hpp"
+#include "camera_scene.hpp"
 #include "daemon_rig.hpp"
 #include "support/child_process.hpp"
 
@@ -19,9 +20,6 @@ using namespace std::chrono_literals;
 namespace {
 
 constexpr const char* kFakeCamera = "arv-fake-gv-camera-0.8";
-constexpr auto kScene = sim::ScenarioKind::gym_static;
-constexpr std::uint64_t kSeed = 4;
-constexpr std::int64_t kSceneStartNs = 30'000'000'000;  // the walker crosses in front of the robot
 
 bool fake_camera_installed() {
   return std::system((std::string("command -v ") + kFakeCamera + " > /dev/null 2>&1").c_str()) == 0;
@@ -52,7 +50,9 @@ Run run_daemon(const std::vector<std::string>& sets) {
   testing::ChildProcess fake({kFakeCamera, "-i", "127.0.0.1"}, testing::ChildProcess::Output::discard);
   REQUIRE(fake.started());
   REQUIRE(test::wait_for([] { return gvcp_answers(); }, 10s));
-  sim::SimulatedSensor sensor({}, std::make_unique<sim::SceneScanSource>(kScene, kSeed, kSceneStartNs));
+  sim::SimulatedSensor sensor(
+      {}, std::make_unique<sim::SceneScanSource>(testing::kCameraScene, testing::kCameraSceneSeed,
+                                                 testing::kCameraSceneStartNs));
   sensor.start();
   testing::UdpCollector alarms;
   std::vector<std::string> argv = {UGVWATCH_DAEMON_PATH};

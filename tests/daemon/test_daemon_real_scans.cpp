@@ -9,6 +9,7 @@
 #include <catch2/catch.hpp>
 
 #include "daemon_rig.hpp"
+#include "support/real_laser_dir.hpp"
 #include "support/temp_dir.hpp"
 #include "ugvwatch/evaluation/real_scans.hpp"
 #include "ugvwatch/laser/classifier.hpp"
@@ -33,8 +34,7 @@ TEST_CASE("daemon: real scans replayed report per scan what the laser detector f
   const auto model_file = model_setting.find('/') == std::string::npos
                               ? (fs::path(UGVWATCH_SOURCE_DIR) / "models" / model_setting).string()
                               : model_setting;
-  const auto dir =
-      evaluation::real_laser_dir(fs::path(UGVWATCH_SOURCE_DIR) / ".." / "shared" / "data" / "real-laser");
+  const auto dir = testing::real_laser_test_dir();
   if (!dir) {
     WARN("real laser recordings not found: set UGVWATCH_REAL_LASER_DIR; test skipped");
     return;

@@ -12,6 +12,7 @@
 
 #include "daemon_rig.hpp"
 #include "support/child_process.hpp"
+#include "support/real_laser_dir.hpp"
 #include "support/temp_dir.hpp"
 #include "ugvwatch/evaluation/real_scans.hpp"
 #include "ugvwatch/sim/scan_list_source.hpp"
@@ -54,7 +55,7 @@ std::unique_ptr<sim::SimulatedSensor> start_sensor(const hokuyo::SensorParameter
 // scanner (PP: ARES 1024, AMIN 128, AMAX 895, 7.5 Hz): the shipped model is made for such scans.
 // Empty when the recordings are not there.
 std::unique_ptr<sim::SimulatedSensor> start_real_sensor() {
-  const auto dir = evaluation::real_laser_dir(fs::path(UGVWATCH_SOURCE_DIR) / ".." / "shared" / "data" / "real-laser");
+  const auto dir = testing::real_laser_test_dir();
   if (!dir) return nullptr;
   const auto file = evaluation::read_real_scans(*dir / "positive_1_extracted.jsonl.gz");
   std::vector<Scan> scans;

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "support/child_process.hpp"
+#include "support/real_laser_dir.hpp"
 #include "support/temp_dir.hpp"
 #include "ugvwatch/evaluation/real_scans.hpp"
 
@@ -19,12 +20,6 @@ using namespace std::chrono_literals;
 using ugvwatch::testing::ChildProcess;
 
 namespace {
-
-fs::path real_dir() {
-  return ugvwatch::evaluation::real_laser_dir(fs::path(UGVWATCH_SOURCE_DIR) / ".." / "shared" / "data" /
-                                              "real-laser")
-      .value_or(fs::path{});
-}
 
 std::string read_all(const fs::path& p) {
   std::ifstream in(p);
@@ -66,7 +61,7 @@ long real_clusters(const std::string& err) {
 TEST_CASE(
     "train-laser --hold-out-block trains blind to a time block and eval --held-out sets models side by side",
     "[evaluation][held-out][cli]") {
-  const auto real = real_dir();
+  const auto real = ugvwatch::testing::real_laser_test_dir().value_or(std::filesystem::path{});
   if (real.empty()) {
     WARN("real laser recordings not found: set UGVWATCH_REAL_LASER_DIR; test skipped");
     return;

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <string>
 
+#include "support/real_laser_dir.hpp"
 #include "support/temp_dir.hpp"
 #include "ugvwatch/evaluation/held_out_comparison.hpp"
 #include "ugvwatch/evaluation/real_scans.hpp"
@@ -18,11 +19,6 @@ namespace fs = std::filesystem;
 using Approx = Catch::Detail::Approx;
 
 namespace {
-
-fs::path real_dir() {
-  return ev::real_laser_dir(fs::path(UGVWATCH_SOURCE_DIR) / ".." / "shared" / "data" / "real-laser")
-      .value_or(fs::path{});
-}
 
 fs::path model(const std::string& name) {
   return fs::path(UGVWATCH_SOURCE_DIR) / "models" / name;
@@ -111,7 +107,7 @@ TEST_CASE("held-out models: one per block and one for all, or a clear error", "[
 
 TEST_CASE("held-out comparison: boosting and the cutout network on the real recordings' blocks",
           "[evaluation][held-out][real]") {
-  const auto real = real_dir();
+  const auto real = ugvwatch::testing::real_laser_test_dir().value_or(std::filesystem::path{});
   if (real.empty()) {
     WARN("real laser recordings not found: set UGVWATCH_REAL_LASER_DIR; test skipped");
     return;

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <string>
 
+#include "support/real_laser_dir.hpp"
 #include "support/temp_dir.hpp"
 #include "ugvwatch/evaluation/labels.hpp"
 #include "ugvwatch/evaluation/real_scans.hpp"
@@ -23,12 +24,6 @@ void write_gz(const std::filesystem::path& path, const std::string& text) {
   REQUIRE(f != nullptr);
   REQUIRE(gzwrite(f, text.data(), static_cast<unsigned>(text.size())) == static_cast<int>(text.size()));
   REQUIRE(gzclose(f) == Z_OK);
-}
-
-std::filesystem::path real_dir() {
-  return ev::real_laser_dir(std::filesystem::path(UGVWATCH_SOURCE_DIR) / ".." / "shared" / "data" /
-                            "real-laser")
-      .value_or(std::filesystem::path{});
 }
 
 }  // namespace
@@ -135,7 +130,8 @@ TEST_CASE("labels: a label line round-trips and labels clusters", "[evaluation][
 
 TEST_CASE("real scans: the development recordings import with the counts their README states",
           "[evaluation][real][data]") {
-  const std::filesystem::path dir = real_dir();
+  const std::filesystem::path dir =
+      ugvwatch::testing::real_laser_test_dir().value_or(std::filesystem::path{});
   if (dir.empty()) {
     WARN("real laser recordings not found: set UGVWATCH_REAL_LASER_DIR; test skipped");
     return;

@@ -9,16 +9,16 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-struct Data {
+struct BoostingData {
   FeatureMatrix x{2};
   std::vector<int> y;
 };
 
 // Uniform points in the unit square labelled by `rule`.
 template <typename Rule>
-Data make_data(std::size_t n, std::uint64_t seed, Rule rule) {
+BoostingData make_data(std::size_t n, std::uint64_t seed, Rule rule) {
   test::Random rng(seed);
-  Data d;
+  BoostingData d;
   for (std::size_t i = 0; i < n; ++i) {
     const double row[2] = {rng.uniform(), rng.uniform()};
     d.x.append_row(row);
@@ -27,7 +27,7 @@ Data make_data(std::size_t n, std::uint64_t seed, Rule rule) {
   return d;
 }
 
-double accuracy(const BoostedClassifier& h, const Data& d) {
+double accuracy(const BoostedClassifier& h, const BoostingData& d) {
   std::size_t right = 0;
   for (std::size_t i = 0; i < d.y.size(); ++i) right += ((h.score(d.x.row(i)) > 0.0) == (d.y[i] == 1));
   return static_cast<double>(right) / static_cast<double>(d.y.size());
@@ -37,8 +37,8 @@ double accuracy(const BoostedClassifier& h, const Data& d) {
 
 TEST_CASE("laser: Real AdaBoost separates a problem with a margin perfectly", "[laser][boosting]") {
   // Positives have x0 >= 0.6, negatives x0 <= 0.4; x1 is noise.
-  const auto keep_margin = [](Data d) {
-    Data out;
+  const auto keep_margin = [](BoostingData d) {
+    BoostingData out;
     for (std::size_t i = 0; i < d.y.size(); ++i) {
       const double x0 = d.x(i, 0);
       if (x0 > 0.4 && x0 < 0.6) continue;
@@ -47,8 +47,8 @@ TEST_CASE("laser: Real AdaBoost separates a problem with a margin perfectly", "[
     }
     return out;
   };
-  const Data train = keep_margin(make_data(2000, 1, [](double, double) { return false; }));
-  const Data test = keep_margin(make_data(2000, 2, [](double, double) { return false; }));
+  const BoostingData train = keep_margin(make_data(2000, 1, [](double, double) { return false; }));
+  const BoostingData test = keep_margin(make_data(2000, 2, [](double, double) { return false; }));
   const BoostedClassifier h = train_real_adaboost(train.x, train.y);
   CHECK(h.learners().size() == 20);
   CHECK(accuracy(h, train) == 1.0);
@@ -69,8 +69,8 @@ TEST_CASE("laser: two-split trees learn an XOR that stumps cannot", "[laser][boo
   // always wrong. With the corners uniform in their quadrants, the four per-quadrant error rates
   // add up to at least 1, so the error is at least the smallest quadrant mass: accuracy <= 0.84.
   const auto xor_rule = [](double a, double b) { return (a > 0.4) != (b > 0.4); };
-  const Data train = make_data(4000, 3, xor_rule);
-  const Data test = make_data(10000, 4, xor_rule);
+  const BoostingData train = make_data(4000, 3, xor_rule);
+  const BoostingData test = make_data(10000, 4, xor_rule);
 
   BoostingParams stumps;
   stumps.splits_per_learner = 1;

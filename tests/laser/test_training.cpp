@@ -12,13 +12,13 @@ namespace {
 
 // Two overlapping Gaussian classes in 13 dimensions (the basis set's width), separated along
 // feature 3 only.
-struct Data {
+struct TrainingData {
   FeatureMatrix x{13};
   std::vector<int> y;
 };
-Data gaussian_classes(std::size_t n, std::uint64_t seed, double separation) {
+TrainingData gaussian_classes(std::size_t n, std::uint64_t seed, double separation) {
   test::Random rng(seed);
-  Data d;
+  TrainingData d;
   std::vector<double> row(13);
   for (std::size_t i = 0; i < n; ++i) {
     const bool positive = rng.uniform() < 0.3;
@@ -71,7 +71,7 @@ TEST_CASE("laser: stratified folds split every class evenly", "[laser][training]
 
 TEST_CASE("laser: cross-validation scores every sample with a model that did not see it",
           "[laser][training]") {
-  const Data d = gaussian_classes(3000, 7, 4.0);
+  const TrainingData d = gaussian_classes(3000, 7, 4.0);
   const CrossValidationReport r = cross_validate(d.x, d.y, BoostingParams{});
   REQUIRE(r.per_fold.size() == 2);
   CHECK(r.total.total() == 3000);
@@ -88,7 +88,7 @@ TEST_CASE("laser: cross-validation scores every sample with a model that did not
 }
 
 TEST_CASE("laser: train_model trains, then calibrates on held-out samples", "[laser][training]") {
-  const Data d = gaussian_classes(4000, 8, 2.0);
+  const TrainingData d = gaussian_classes(4000, 8, 2.0);
   TrainingParams params;
   params.feature_set = FeatureSet::basis;
   const Model m = train_model(d.x, d.y, params);
@@ -102,7 +102,7 @@ TEST_CASE("laser: train_model trains, then calibrates on held-out samples", "[la
   // about 0.013, so the fresh mean probability is within 0.04 (3 standard errors) of the fresh
   // positive share; (2) the fitted sigmoid has a lower log-loss than the fixed logistic correction
   // A = -2, B = 0, which the paper (section 6.1) finds poor for trees with more than one split.
-  const Data fresh = gaussian_classes(20000, 9, 2.0);
+  const TrainingData fresh = gaussian_classes(20000, 9, 2.0);
   const PlattParams logistic_correction{-2.0, 0.0};
   double mean_p = 0.0, positive_share = 0.0, loss_platt = 0.0, loss_fixed = 0.0;
   const auto n = static_cast<double>(fresh.y.size());

@@ -305,11 +305,11 @@ TEST_CASE("output: detections and heartbeats share one sequence counter", "[outp
   for (std::uint64_t seq = 0; seq < 3; ++seq) {
     const auto text = receiver.receive();
     REQUIRE(text.has_value());
-    const auto json = nlohmann::json::parse(*text);
-    CHECK(json["seq"] == seq);
-    CHECK(json["type"] == types[seq]);
-    CHECK(json["node"] == "ugv7");
-    CHECK(json["sent_ns"].get<std::int64_t>() > 1765700000000000000);
+    const auto datagram = nlohmann::json::parse(*text);
+    CHECK(datagram["seq"] == seq);
+    CHECK(datagram["type"] == types[seq]);
+    CHECK(datagram["node"] == "ugv7");
+    CHECK(datagram["sent_ns"].get<std::int64_t>() > 1765700000000000000);
   }
   CHECK_FALSE(receiver.receive(100).has_value());
 }

@@ -2,14 +2,14 @@
 // the camera half of that cycle, or that cycle, never the pipeline thread (before, the exception
 // reached std::terminate and took the process, laser alarms and all).
 #include <catch2/catch.hpp>
-
 #include <mutex>
 #include <stdexcept>
 #include <thread>
 
+#include "cycle_collector.hpp"
+#include "scene_scans.hpp"
 #include "ugvwatch/laser/model_io.hpp"
 #include "ugvwatch/pipeline/pipeline.hpp"
-#include "scene_scans.hpp"
 #include "ugvwatch/sim/scene_simulator.hpp"
 
 using namespace ugvwatch;
@@ -27,23 +27,6 @@ class FailingCameraStage final : public pipeline::CameraStage {
 };
 
 // Keeps every cycle; throws on the cycle of scan 7.
-class Collector final : public pipeline::CycleSink {
- public:
-  void on_cycle(const pipeline::CycleResult& r) override {
-    if (r.scan_seq == 7) throw std::runtime_error("sink failed");
-    std::lock_guard lock(mutex_);
-    cycles_.push_back(r);
-  }
-  std::vector<pipeline::CycleResult> cycles() const {
-    std::lock_guard lock(mutex_);
-    return cycles_;
-  }
-
- private:
-  mutable std::mutex mutex_;
-  std::vector<pipeline::CycleResult> cycles_;
-};
-
 }  // namespace
 
 TEST_CASE("pipeline: a camera stage or a sink that throws costs that cycle's vision or that cycle but not the thread",
@@ -51,7 +34,7 @@ TEST_CASE("pipeline: a camera stage or a sink that throws costs that cycle's vis
   auto model = laser::load_model(std::string(UGVWATCH_SOURCE_DIR) + "/models/laser-model-sim.txt");
   pipeline::PipelineOptions options;
   options.timing = pipeline::Timing::replay;
-  Collector sink;
+  testing::CycleCollector sink(7);
   pipeline::Pipeline p(options, std::make_unique<laser::LaserDetector>(std::move(model)),
                        std::make_unique<FailingCameraStage>(), sink);
   p.start();

@@ -2,14 +2,14 @@
 // whose cycles are made slower than that on purpose. Whatever the policy, no backlog builds up, the
 // scans that are processed come in order, and the pipeline says it is shedding. Then each policy
 // by what it alone does, on a backlog of known scans held up behind one cycle.
-#include <catch2/catch.hpp>
-
 #include <atomic>
+#include <catch2/catch.hpp>
 #include <condition_variable>
 #include <filesystem>
 #include <mutex>
 #include <thread>
 
+#include "cycle_collector.hpp"
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/config/config.hpp"
 #include "ugvwatch/laser/model_io.hpp"
@@ -20,22 +20,6 @@ using namespace ugvwatch;
 using namespace std::chrono_literals;
 
 namespace {
-
-class Collector final : public pipeline::CycleSink {
- public:
-  void on_cycle(const pipeline::CycleResult& r) override {
-    std::lock_guard lock(mutex_);
-    seqs_.push_back(r.scan_seq);
-  }
-  std::vector<std::uint64_t> seqs() const {
-    std::lock_guard lock(mutex_);
-    return seqs_;
-  }
-
- private:
-  mutable std::mutex mutex_;
-  std::vector<std::uint64_t> seqs_;
-};
 
 struct Outcome {
   std::vector<std::uint64_t> processed;
@@ -49,7 +33,7 @@ Outcome run(pipeline::ShedPolicy policy) {
   auto model = laser::load_model(std::string(UGVWATCH_SOURCE_DIR) + "/models/laser-model-sim.txt");
   pipeline::PipelineOptions options;
   options.shed_policy = policy;
-  Collector sink;
+  testing::CycleCollector sink;
   pipeline::Pipeline p(options, std::make_unique<laser::LaserDetector>(std::move(model)), nullptr, sink);
   p.set_before_cycle_hook([] { std::this_thread::sleep_for(60ms); });
   p.start();

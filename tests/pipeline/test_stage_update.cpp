@@ -1,38 +1,18 @@
 // A reload's update reaches the pipeline between two cycles, all of it at once, and no cycle is
 // lost for it (docs/configuration.md, "Reload").
 #include <catch2/catch.hpp>
-
 #include <mutex>
 #include <thread>
 
+#include "cycle_collector.hpp"
+#include "replayed_cycles.hpp"
 #include "ugvwatch/laser/model_io.hpp"
 #include "ugvwatch/pipeline/pipeline.hpp"
-#include "replayed_cycles.hpp"
 #include "ugvwatch/sim/scene_simulator.hpp"
 
 using namespace ugvwatch;
 
 namespace {
-
-class Collector final : public pipeline::CycleSink {
- public:
-  void on_cycle(const pipeline::CycleResult& r) override {
-    std::lock_guard lock(mutex_);
-    cycles_.push_back(r);
-  }
-  std::vector<pipeline::CycleResult> cycles() const {
-    std::lock_guard lock(mutex_);
-    return cycles_;
-  }
-  std::size_t count() const {
-    std::lock_guard lock(mutex_);
-    return cycles_.size();
-  }
-
- private:
-  mutable std::mutex mutex_;
-  std::vector<pipeline::CycleResult> cycles_;
-};
 
 std::unique_ptr<laser::LaserDetector> simulator_detector() {
   return std::make_unique<laser::LaserDetector>(
@@ -46,7 +26,7 @@ TEST_CASE("pipeline: an update given while scans flow applies between two cycles
   options.timing = pipeline::Timing::replay;
   options.threshold = 0.5;
   options.laser_threshold = 0.5;
-  Collector sink;
+  testing::CycleCollector sink;
   pipeline::Pipeline p(options, simulator_detector(), nullptr, sink);
   p.start();
   sim::SceneSimulator scene(sim::ScenarioKind::gym_static, 5);
@@ -94,7 +74,7 @@ TEST_CASE("pipeline: two updates given before the thread takes them merge, the l
           "[pipeline][reload]") {
   pipeline::PipelineOptions options;
   options.timing = pipeline::Timing::replay;
-  Collector sink;
+  testing::CycleCollector sink;
   pipeline::Pipeline p(options, simulator_detector(), nullptr, sink);
   // Not started: both wait, then the thread's first pass applies them together.
   std::vector<int> order;

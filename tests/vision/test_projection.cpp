@@ -4,13 +4,12 @@
 #include <random>
 
 #include "ugvwatch/vision/projection.hpp"
+#include "vision/paper_frame.hpp"
 
 using namespace ugvwatch;
 using namespace ugvwatch::vision;
 
 namespace {
-
-const cv::Size frame_size{752, 480};
 
 laser::Cluster cluster_at(double x, double y) {
   return laser::make_cluster({0, 1, 2}, {{x - 0.01, y - 0.1}, {x, y}, {x - 0.01, y + 0.1}});
@@ -40,7 +39,7 @@ TEST_CASE("vision: projection matches cv::projectPoints with distortion to 1e-6 
     const cv::Matx33d r = tilt * base;
     for (int i = 0; i < 9; ++i) c.rotation[i] = r.val[i];
     c.translation = {0.05 * unit(rng), -0.1 + 0.05 * unit(rng), 0.05 * unit(rng)};
-    const CameraModel camera(c, frame_size);
+    const CameraModel camera(c, testing::kPaperFrameSize);
 
     std::vector<cv::Point3d> points;
     for (int i = 0; i < 200; ++i) {
@@ -66,7 +65,7 @@ TEST_CASE("vision: projection matches cv::projectPoints with distortion to 1e-6 
 
 TEST_CASE("vision: default calibration projects a point ahead to the principal point row offset",
           "[vision][projection]") {
-  const CameraModel camera(vision::CameraGeometry{}, frame_size);
+  const CameraModel camera(vision::CameraGeometry{}, testing::kPaperFrameSize);
   // (8, 0, 0) in the laser frame is (0, -0.10, 8) in the camera frame: 0.10 m above the axis.
   const auto p = camera.project({8.0, 0.0, 0.0});
   REQUIRE(p.has_value());
@@ -78,7 +77,7 @@ TEST_CASE("vision: default calibration projects a point ahead to the principal p
 
 TEST_CASE("vision: clusters behind the camera, outside the image or too far are not seen",
           "[vision][projection]") {
-  const CameraModel camera(vision::CameraGeometry{}, frame_size);
+  const CameraModel camera(vision::CameraGeometry{}, testing::kPaperFrameSize);
   const ProjectionLimits limits;  // 1.75 m person, 15.63 m
   CHECK(project_cluster(camera, cluster_at(8.0, 0.0), limits).visibility == Visibility::seen);
   CHECK(project_cluster(camera, cluster_at(-5.0, 0.0), limits).visibility == Visibility::behind_camera);
@@ -90,7 +89,7 @@ TEST_CASE("vision: clusters behind the camera, outside the image or too far are 
 }
 
 TEST_CASE("vision: cluster projection gives ground and head rows of a level camera", "[vision][projection]") {
-  const CameraModel camera(vision::CameraGeometry{}, frame_size);
+  const CameraModel camera(vision::CameraGeometry{}, testing::kPaperFrameSize);
   const auto p = project_cluster(camera, cluster_at(8.0, 0.0), ProjectionLimits{});
   REQUIRE(p.seen());
   // Hand computation: the centroid is at x = 7.99333 (mean of 7.99, 8.00, 7.99); the ground is 0.70 m
@@ -106,11 +105,11 @@ TEST_CASE("vision: a calibration that is not a camera is refused with the field 
           "[vision][projection]") {
   vision::CameraGeometry c;
   c.fx = 0.0;
-  CHECK_THROWS_WITH(CameraModel(c, frame_size), Catch::Contains("fx"));
+  CHECK_THROWS_WITH(CameraModel(c, testing::kPaperFrameSize), Catch::Contains("fx"));
   c = {};
   c.rotation[0] = 2.0;
-  CHECK_THROWS_WITH(CameraModel(c, frame_size), Catch::Contains("rotation"));
+  CHECK_THROWS_WITH(CameraModel(c, testing::kPaperFrameSize), Catch::Contains("rotation"));
   c = {};
   c.k1 = std::nan("");
-  CHECK_THROWS_WITH(CameraModel(c, frame_size), Catch::Contains("k1"));
+  CHECK_THROWS_WITH(CameraModel(c, testing::kPaperFrameSize), Catch::Contains("k1"));
 }

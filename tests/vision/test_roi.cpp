@@ -2,13 +2,12 @@
 #include <opencv2/core.hpp>
 
 #include "ugvwatch/vision/roi.hpp"
+#include "vision/paper_frame.hpp"
 
 using namespace ugvwatch;
 using namespace ugvwatch::vision;
 
 namespace {
-
-const cv::Size frame_size{752, 480};
 
 ClusterProjection seen_at(const CameraModel& camera, double x, double y) {
   const auto p = project_cluster(camera, laser::make_cluster({0}, {{x, y}}), ProjectionLimits{});
@@ -33,7 +32,7 @@ TEST_CASE("vision: Eq. 1 with hand-computed values", "[vision][roi]") {
 }
 
 TEST_CASE("vision: fixed window of a person at 8 m ahead of a level camera", "[vision][roi]") {
-  const CameraModel camera(vision::CameraGeometry{}, frame_size);
+  const CameraModel camera(vision::CameraGeometry{}, testing::kPaperFrameSize);
   const Roi roi = place_roi(camera, seen_at(camera, 8.0, 0.0), fixed_window_size);
   // By hand: ground row 240 + 664.6 * 0.60 / 8 = 289.845; head row 240 - 664.6 * 1.15 / 8 = 144.46375;
   // centre row 217.154375; window 2.4 m = 199.38 px high, 1.2 m = 99.69 px wide, centred on column 376.
@@ -47,7 +46,7 @@ TEST_CASE("vision: fixed window of a person at 8 m ahead of a level camera", "[v
 }
 
 TEST_CASE("vision: adaptive region of a person at 8 m, 1 m to the left", "[vision][roi]") {
-  const CameraModel camera(vision::CameraGeometry{}, frame_size);
+  const CameraModel camera(vision::CameraGeometry{}, testing::kPaperFrameSize);
   const Roi roi = place_roi(camera, seen_at(camera, 8.0, 1.0), adaptive_region_size);
   // Column 376 - 664.6 * 1 / 8 = 292.925; region 3.0 m = 249.225 px high, 1.5 m = 124.6125 px wide.
   CHECK(roi.rect.x + roi.rect.width / 2 == Approx(292.925));

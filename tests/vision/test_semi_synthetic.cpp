@@ -4,14 +4,12 @@
 #include "synthetic_fixture.hpp"
 #include "ugvwatch/vision/vision_detector.hpp"
 #include "ugvwatch/wiring/vision_options.hpp"
+#include "vision/paper_frame.hpp"
 
 using namespace ugvwatch;
 using namespace ugvwatch::vision;
 
 namespace {
-
-const cv::Size frame_size{752, 480};
-constexpr double degree = 3.14159265358979323846 / 180.0;
 
 struct Recall {
   int hits = 0;
@@ -21,7 +19,7 @@ struct Recall {
 
 // One person per frame at 5..9 m, a spread of bearings, sprites, heights and backgrounds.
 Recall recall_of(config::RoiMethod method, double pitch_rad, bool with_person) {
-  const CameraModel camera(config::CalibrationSettings{}, frame_size);
+  const CameraModel camera(config::CalibrationSettings{}, testing::kPaperFrameSize);
   const synthesis::FrameSynthesizer synth(camera, vision_test::sprite_library(), vision_test::backgrounds());
   VisionOptions options;
   options.method = method;
@@ -68,11 +66,11 @@ TEST_CASE("vision: with a level platform both methods find the person", "[vision
 
 TEST_CASE("vision: pitched by 3 degrees the fixed window misses, the adaptive method finds",
           "[vision][semi_synthetic]") {
-  for (const double pitch : {3.0 * degree, -3.0 * degree}) {
+  for (const double pitch : {3.0 * testing::kDegree, -3.0 * testing::kDegree}) {
     const Recall fixed = recall_of(config::RoiMethod::fixed, pitch, true);
     const Recall adaptive = recall_of(config::RoiMethod::adaptive, pitch, true);
-    INFO("pitch " << pitch / degree << " deg: fixed " << fixed.hits << "/" << fixed.seen << ", adaptive "
-                  << adaptive.hits << "/" << adaptive.seen);
+    INFO("pitch " << pitch / testing::kDegree << " deg: fixed " << fixed.hits << "/" << fixed.seen
+                  << ", adaptive " << adaptive.hits << "/" << adaptive.seen);
     CHECK(fixed.rate() <= 0.15);
     CHECK(adaptive.rate() >= fixed.rate() + 0.2);
   }
@@ -80,7 +78,7 @@ TEST_CASE("vision: pitched by 3 degrees the fixed window misses, the adaptive me
 
 TEST_CASE("vision: regions without a person are rarely called positive", "[vision][semi_synthetic]") {
   const Recall adaptive = recall_of(config::RoiMethod::adaptive, 0.0, false);
-  const Recall pitched = recall_of(config::RoiMethod::adaptive, 3.0 * degree, false);
+  const Recall pitched = recall_of(config::RoiMethod::adaptive, 3.0 * testing::kDegree, false);
   INFO("false positives: level " << adaptive.hits << "/" << adaptive.seen << ", pitched " << pitched.hits
                                  << "/" << pitched.seen);
   CHECK(adaptive.rate() <= 0.1);
@@ -89,9 +87,9 @@ TEST_CASE("vision: regions without a person are rarely called positive", "[visio
 
 TEST_CASE("vision: the detector reports unseen clusters without P_camera and checks the frame",
           "[vision][detector]") {
-  const CameraModel camera(config::CalibrationSettings{}, frame_size);
+  const CameraModel camera(config::CalibrationSettings{}, testing::kPaperFrameSize);
   const VisionDetector detector(camera, default_people_model(), wiring::vision_options({}));
-  const cv::Mat frame(frame_size, CV_8UC1, cv::Scalar(90));
+  const cv::Mat frame(testing::kPaperFrameSize, CV_8UC1, cv::Scalar(90));
   RoiWorkspace ws;
   std::vector<laser::Cluster> clusters{
       laser::make_cluster({0}, {{-4.0, 0.0}}), laser::make_cluster({0}, {{5.0, 6.0}}),
@@ -110,7 +108,7 @@ TEST_CASE("vision: the detector reports unseen clusters without P_camera and che
   REQUIRE(out[3].p_camera.has_value());
   CHECK_FALSE(out[3].positive);  // a flat grey frame has no person
   CHECK(out[3].decision.windows == 78);
-  const cv::Mat colour(frame_size, CV_8UC3);
+  const cv::Mat colour(testing::kPaperFrameSize, CV_8UC3);
   CHECK_THROWS_AS(detector.classify(colour, clusters[3], ws), std::invalid_argument);
   config::VisionSettings odd;
   odd.window_px = {96, 48};

@@ -1,8 +1,8 @@
 // The adaptive method on HogBlockGrid against the implementation it replaced: the same pyramid
 // (Algorithm 2), each level scored by cv::HOGDescriptor::detect. Kept here, as it was, as the
 // reference: the decisions and P_camera of the module must not move.
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
 #include <opencv2/imgproc.hpp>
@@ -11,14 +11,12 @@
 #include "synthetic_fixture.hpp"
 #include "ugvwatch/vision/binomial_rule.hpp"
 #include "ugvwatch/vision/vision_detector.hpp"
+#include "vision/paper_frame.hpp"
 
 using namespace ugvwatch;
 using namespace ugvwatch::vision;
 
 namespace {
-
-const cv::Size frame_size{752, 480};
-constexpr double degree = 3.14159265358979323846 / 180.0;
 
 // AdaptiveRoiClassifier::classify as it was, every level scored by OpenCV's detect().
 RoiDecision reference_adaptive(const cv::HOGDescriptor& hog, const SvmModel& model, const AdaptiveParams& params,
@@ -84,7 +82,7 @@ RoiDecision reference_adaptive(const cv::HOGDescriptor& hog, const SvmModel& mod
 
 TEST_CASE("vision: the block-grid HOG keeps the decisions and P_camera of OpenCV's detect on semi-synthetic frames",
           "[vision][semi_synthetic][equivalence]") {
-  const CameraModel camera(vision::CameraGeometry{}, frame_size);
+  const CameraModel camera(vision::CameraGeometry{}, testing::kPaperFrameSize);
   const synthesis::FrameSynthesizer synth(camera, vision_test::sprite_library(), vision_test::backgrounds());
   const VisionOptions options;
   const VisionDetector detector(camera, default_people_model(), options);
@@ -117,7 +115,7 @@ TEST_CASE("vision: the block-grid HOG keeps the decisions and P_camera of OpenCV
       people.push_back(p);
     }
     synthesis::FrameConditions conditions;
-    conditions.pitch_rad = ((k % 5) - 2) * 1.5 * degree;
+    conditions.pitch_rad = ((k % 5) - 2) * 1.5 * testing::kDegree;
     conditions.seed = std::uint64_t(k) + 11;
     conditions.gain = 0.85 + 0.05 * (k % 6);
     conditions.blur_sigma = k % 4 == 0 ? 0.8 : 0.0;

@@ -26,7 +26,7 @@ namespace ugvwatch::camera {
 
 namespace {
 
-constexpr std::string_view kName = "aravis";
+constexpr std::string_view kAravisName = "aravis";
 constexpr int kStreamBuffers = 8;
 constexpr std::chrono::milliseconds kProbeTimeout{300};
 constexpr std::chrono::seconds kExposureRefresh{1};
@@ -556,7 +556,7 @@ class AravisBackend final : public CameraBackend {
  public:
   explicit AravisBackend(CameraOptions settings) : settings_(std::move(settings)) {}
 
-  [[nodiscard]] std::string_view name() const override { return kName; }
+  [[nodiscard]] std::string_view name() const override { return kAravisName; }
 
   Result<std::unique_ptr<OpenCamera>> open(const std::atomic<bool>& stop_requested) override {
     const std::string& id = settings_.id;

@@ -30,7 +30,7 @@ std::optional<std::uint64_t> parse_dc1394_guid(std::string_view text) {
 
 namespace {
 
-constexpr std::string_view kName = "dc1394";
+constexpr std::string_view kDc1394Name = "dc1394";
 constexpr std::uint32_t kDmaBuffers = 8;
 constexpr std::int64_t kExposureRefreshNs = 1'000'000'000;
 
@@ -381,7 +381,7 @@ class Dc1394OpenCamera final : public OpenCamera {
 class Dc1394Backend final : public CameraBackend {
  public:
   explicit Dc1394Backend(CameraOptions settings) : settings_(std::move(settings)) {}
-  [[nodiscard]] std::string_view name() const override { return kName; }
+  [[nodiscard]] std::string_view name() const override { return kDc1394Name; }
 
   Result<std::unique_ptr<OpenCamera>> open(const std::atomic<bool>& /*stop_requested*/) override {
     auto camera = std::make_unique<Dc1394OpenCamera>(settings_);

@@ -27,7 +27,7 @@ namespace ugvwatch::camera {
 
 namespace {
 
-constexpr std::string_view kName = "v4l2";
+constexpr std::string_view kV4l2Name = "v4l2";
 constexpr std::uint32_t kBufferCount = 4;
 constexpr std::int64_t kExposureRefreshNs = 1'000'000'000;
 
@@ -354,7 +354,7 @@ class V4l2OpenCamera final : public OpenCamera {
 class V4l2Backend final : public CameraBackend {
  public:
   explicit V4l2Backend(CameraOptions settings) : settings_(std::move(settings)) {}
-  [[nodiscard]] std::string_view name() const override { return kName; }
+  [[nodiscard]] std::string_view name() const override { return kV4l2Name; }
 
   Result<std::unique_ptr<OpenCamera>> open(const std::atomic<bool>& /*stop_requested*/) override {
     std::vector<std::string> paths;

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <string_view>
 
 #include "ugvwatch/sim/scene.hpp"
@@ -19,6 +20,8 @@ enum class ScenarioKind {
 std::string_view to_string(ScenarioKind kind);
 // The scene as the reports head it, e.g. "Gymnasium, static robot".
 std::string_view title(ScenarioKind kind);
+// The title of a scenario named as to_string gives it; any other scene name is its own title.
+std::string scene_title(std::string_view scene);
 // Accepts the names to_string gives; nullopt for anything else.
 std::optional<ScenarioKind> scenario_from_string(std::string_view name);
 

@@ -11,7 +11,7 @@
 namespace ugvwatch::sim {
 namespace {
 
-constexpr double two_pi = 2.0 * std::numbers::pi;
+constexpr double kFullTurnRad = 2.0 * std::numbers::pi;
 
 bool finite_non_negative(double v) {
   return std::isfinite(v) && v >= 0.0;
@@ -64,7 +64,7 @@ RobotTrajectory RobotTrajectory::loop(std::vector<Vec2> waypoints, DriveLimits l
     t += duration;
     // Turn on the spot towards the next leg (after the last leg: towards the first one, closing the loop).
     const double next_yaw = heading((i + 1) % n);
-    const double turn = std::remainder(next_yaw - yaw, two_pi);
+    const double turn = std::remainder(next_yaw - yaw, kFullTurnRad);
     const double turn_time = std::abs(turn) / limits.turn_rate_rps;
     if (turn_time > 0.0) {
       traj.motions_.push_back(
@@ -92,7 +92,7 @@ RobotPose RobotTrajectory::pose_in(const Motion& m, double tau) const {
   if (m.is_turn) {
     const double rate = (m.yaw_to - m.yaw_from) / m.duration;
     pose.position = m.from;
-    pose.yaw_rad = std::remainder(m.yaw_from + rate * tau, two_pi);
+    pose.yaw_rad = std::remainder(m.yaw_from + rate * tau, kFullTurnRad);
     pose.yaw_rate_rps = rate;
     return pose;
   }
@@ -158,8 +158,8 @@ PlatformAttitude::PlatformAttitude(const RobotTrajectory& trajectory, AttitudePa
 
   Rng rng(hash_combine(seed, 0xa771u));
   for (std::size_t i = 0; i < params_.vibration.size(); ++i) {
-    vibration_phase_.push_back(rng.uniform(0.0, two_pi));
-    roll_phase_.push_back(rng.uniform(0.0, two_pi));
+    vibration_phase_.push_back(rng.uniform(0.0, kFullTurnRad));
+    roll_phase_.push_back(rng.uniform(0.0, kFullTurnRad));
   }
   for (const auto& step : trajectory.acceleration_steps())
     events_.push_back(Event{step.t_s, -params_.pitch_per_acceleration * step.delta_mps2, 0.0, 0.0});
@@ -184,7 +184,7 @@ PlatformAttitude::PlatformAttitude(const RobotTrajectory& trajectory, AttitudePa
 }
 
 double PlatformAttitude::transient(double tau, const Event& e, double& roll) const {
-  const double wn = two_pi * params_.suspension_frequency_hz;
+  const double wn = kFullTurnRad * params_.suspension_frequency_hz;
   const double zeta = params_.suspension_damping_ratio;
   const double wd = wn * std::sqrt(1.0 - zeta * zeta);
   const double decay = std::exp(-zeta * wn * tau);
@@ -204,13 +204,13 @@ Attitude PlatformAttitude::attitude_at(double t_s, const RobotPose& pose) const 
   for (std::size_t i = 0; i < params_.vibration.size(); ++i) {
     const auto& v = params_.vibration[i];
     att.pitch_rad +=
-        speed_factor * v.amplitude_rad * std::sin(two_pi * v.frequency_hz * t_s + vibration_phase_[i]);
+        speed_factor * v.amplitude_rad * std::sin(kFullTurnRad * v.frequency_hz * t_s + vibration_phase_[i]);
     att.roll_rad += params_.roll_ratio * speed_factor * v.amplitude_rad *
-                    std::sin(two_pi * v.frequency_hz * t_s + roll_phase_[i]);
+                    std::sin(kFullTurnRad * v.frequency_hz * t_s + roll_phase_[i]);
   }
   if (events_.empty() || period_ <= 0.0) return att;
   const double settle_s =
-      std::log(1e4) / (params_.suspension_damping_ratio * two_pi * params_.suspension_frequency_hz);
+      std::log(1e4) / (params_.suspension_damping_ratio * kFullTurnRad * params_.suspension_frequency_hz);
   const double tau = t_s - period_ * std::floor(t_s / period_);
   for (int lap = 0;; ++lap) {
     const double shift = lap * period_;

@@ -278,6 +278,11 @@ std::string_view title(ScenarioKind kind) {
   return "unknown";
 }
 
+std::string scene_title(std::string_view scene) {
+  const auto kind = scenario_from_string(scene);
+  return kind ? std::string(title(*kind)) : std::string(scene);
+}
+
 std::optional<ScenarioKind> scenario_from_string(std::string_view name) {
   for (const auto kind : {ScenarioKind::walls_and_cylinders, ScenarioKind::gym_static,
                           ScenarioKind::gym_moving, ScenarioKind::outdoor_moving})
