@@ -13,13 +13,16 @@ ugvwatch_set_warnings(ugvwatch_test_pch)  # -Wpedantic changes predefined macros
 target_precompile_headers(ugvwatch_test_pch PRIVATE
   <catch2/catch.hpp> <vector> <string> <memory> <chrono> <thread> <filesystem> <functional> <map>)
 
-# ugvwatch_test(<name> SOURCES ... LIBS ... [TIMEOUT s] [RESOURCE_LOCK name] [RUN_SERIAL]): a test
-# executable whose TEST_CASEs ctest runs one by one. Tests of binaries that share a RESOURCE_LOCK
-# never run at the same time (e.g. GigE Vision cameras, which all answer on UDP port 3956 of the
-# loopback). RUN_SERIAL tests run with no other test beside them: those that measure the timing of
-# a stream (clock estimation through a pty), which a neighbour loading both cores would falsify.
+# ugvwatch_test(<name> SOURCES ... LIBS ... [TIMEOUT s] [RESOURCE_LOCK name] [RUN_SERIAL]
+#               [SEQUENTIAL]): a test executable whose TEST_CASEs ctest runs one by one. Tests of
+# binaries that share a RESOURCE_LOCK never run at the same time (e.g. GigE Vision cameras, which
+# all answer on UDP port 3956 of the loopback). RUN_SERIAL tests run with no other test beside them:
+# those that measure the timing of a stream (clock estimation through a pty), which a neighbour
+# loading both cores would falsify. SEQUENTIAL marks an executable whose tests run no concurrent
+# code of ours (features, models, geometry, parsers): ThreadSanitizer has nothing to check there,
+# so the ThreadSanitizer tree neither builds nor runs it (README, "Tests").
 function(ugvwatch_test name)
-  cmake_parse_arguments(ARG "RUN_SERIAL" "TIMEOUT;RESOURCE_LOCK" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "RUN_SERIAL;SEQUENTIAL" "TIMEOUT;RESOURCE_LOCK" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:ugvwatch_catch_main>)
   target_precompile_headers(${name} REUSE_FROM ugvwatch_test_pch)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 spdlog::spdlog ${ARG_LIBS})
@@ -39,6 +42,10 @@ function(ugvwatch_test name)
   endif()
   if(ARG_RUN_SERIAL)
     list(APPEND properties RUN_SERIAL TRUE)
+  endif()
+  if(ARG_SEQUENTIAL AND UGVWATCH_SANITIZE MATCHES "thread")
+    set_target_properties(${name} PROPERTIES EXCLUDE_FROM_ALL TRUE)
+    return()
   endif()
   catch_discover_tests(${name} PROPERTIES ${properties})
 endfunction()

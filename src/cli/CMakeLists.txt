@@ -29,4 +29,7 @@ target_link_libraries(ugvwatch PRIVATE ugvwatch_calibration ugvwatch_tracking_ev
 ugvwatch_set_warnings(ugvwatch)
 # CLI11 is header-only and large; every subcommand file includes it.
 target_precompile_headers(ugvwatch PRIVATE <CLI/CLI.hpp> <spdlog/spdlog.h> <fmt/format.h>)
+# Each subcommand's file keeps its own Options and run() in an anonymous namespace, which a unity
+# batch would merge into one.
+set_target_properties(ugvwatch PROPERTIES UNITY_BUILD OFF)
 install(TARGETS ugvwatch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,4 +1,4 @@
-ugvwatch_test(test_common SOURCES test_escape.cpp test_repeat_limiter.cpp LIBS ugvwatch_common)
+ugvwatch_test(test_common SOURCES test_escape.cpp test_repeat_limiter.cpp LIBS ugvwatch_common SEQUENTIAL)
 
 # The layering of docs/design.md, checked on the sources (tools/check-layering).
 add_test(NAME "structure: drivers and detection modules include no configuration, drivers no detection"

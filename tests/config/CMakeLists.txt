@@ -7,4 +7,5 @@ ugvwatch_test(config_test
     mqtt_settings_test.cpp
     overrides_test.cpp
     to_toml_test.cpp
-  LIBS ugvwatch_config)
+  LIBS ugvwatch_config
+  SEQUENTIAL)

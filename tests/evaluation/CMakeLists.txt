@@ -9,13 +9,15 @@ ugvwatch_test(test_evaluation
     test_real_corpus.cpp
     test_train_laser.cpp
     test_held_out_comparison.cpp
-  LIBS ugvwatch_evaluation ZLIB::ZLIB ${OpenCV_LIBS})
+  LIBS ugvwatch_evaluation ZLIB::ZLIB ${OpenCV_LIBS}
+  SEQUENTIAL)
 
 # Trains tiny networks with tools/train-laser-cnn (PyTorch) on both cores' worth of threads.
 ugvwatch_test(test_cutout_network
   SOURCES test_cutout_network.cpp
   LIBS ugvwatch_evaluation ugvwatch_sim_scene nlohmann_json::nlohmann_json
-  TIMEOUT 600)
+  TIMEOUT 600
+  SEQUENTIAL)
 
 # The fusion evaluation renders camera frames: the pedestrian sprites are built once into the build tree.
 ugvwatch_test(test_fusion_evaluation

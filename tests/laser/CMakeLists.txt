@@ -11,4 +11,5 @@ ugvwatch_test(test_laser
     test_laser_detector.cpp
     test_cutout.cpp
     test_ensemble.cpp
-  LIBS ugvwatch_laser)
+  LIBS ugvwatch_laser
+  SEQUENTIAL)

@@ -7,4 +7,5 @@ ugvwatch_test(test_sim_scene
     test_people.cpp
     test_platform.cpp
     test_scenarios.cpp
-  LIBS ugvwatch_sim_scene)
+  LIBS ugvwatch_sim_scene
+  SEQUENTIAL)

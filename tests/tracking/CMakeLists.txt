@@ -5,8 +5,10 @@ ugvwatch_test(test_tracking
     test_constant_velocity_filter.cpp
     test_tracker.cpp
     test_clear_mot.cpp
-  LIBS ugvwatch_tracking ugvwatch_wiring)
+  LIBS ugvwatch_tracking ugvwatch_wiring
+  SEQUENTIAL)
 ugvwatch_test(test_tracking_evaluation
   SOURCES test_tracking_evaluation.cpp
   LIBS ugvwatch_tracking_evaluation ugvwatch_wiring
-  TIMEOUT 300)
+  TIMEOUT 300
+  SEQUENTIAL)

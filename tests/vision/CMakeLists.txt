@@ -11,6 +11,7 @@ ugvwatch_test(test_vision
     test_svm_training.cpp
     test_frame_size.cpp
   LIBS ugvwatch_vision ugvwatch_vision_synthesis ugvwatch_wiring opencv_calib3d opencv_imgcodecs
-  TIMEOUT 300)
+  TIMEOUT 300
+  SEQUENTIAL)
 # The pedestrian sprites are cut out of OpenCV's sample video once and kept here.
 target_compile_definitions(test_vision PRIVATE UGVWATCH_VISION_TEST_CACHE="${CMAKE_CURRENT_BINARY_DIR}/vision-cache")
