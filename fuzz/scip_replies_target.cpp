@@ -69,7 +69,7 @@ void decode_every_way(const ScipResponse& reply) {
     require(request->start_step >= 0 && request->start_step <= request->end_step,
             "a parsed echo has start <= end");
     require(request->cluster >= 1, "a parsed echo has a cluster of at least 1");
-    if (hokuyo::decode_scan(reply, *request, scan).empty()) check_decoded(*request, scan);
+    if (hokuyo::decode_scan(reply, *request, scan).ok()) check_decoded(*request, scan);
   }
   // Whatever the echo says: data lines also reach the decoder under the default full-scan request.
   for (const char* command : {"MD", "ME", "GS"}) {
@@ -77,13 +77,13 @@ void decode_every_way(const ScipResponse& reply) {
     fixed.command = command;
     fixed.start_step = 0;
     fixed.end_step = 1080;
-    if (hokuyo::decode_scan(reply, fixed, scan).empty()) check_decoded(fixed, scan);
+    if (hokuyo::decode_scan(reply, fixed, scan).ok()) check_decoded(fixed, scan);
   }
   const auto parameters = hokuyo::parse_parameters(reply);
-  require(parameters.parameters.has_value() != !parameters.error.empty(),
-          "parameters parse to a value or to an error, never both or neither");
-  if (parameters.parameters) {
-    const auto& p = *parameters.parameters;
+  require(parameters.ok() != !parameters.error_text().empty(),
+          "parameters parse to a value or to an error that says something, never neither");
+  if (parameters) {
+    const auto& p = parameters.value();
     require(p.angular_resolution > 0 && p.rpm > 0 && p.first_step <= p.last_step &&
                 p.min_range_mm < p.max_range_mm,
             "accepted parameters are consistent");

@@ -13,23 +13,24 @@ namespace ugvwatch::camera {
 
 namespace {
 
-std::string settings_problem(const CameraOptions& s) {
+Status check_settings(const CameraOptions& s) {
   const std::string_view backend = backend_kind_name(s.backend);
   if (s.width <= 0 || s.height <= 0) {
-    return fmt::format("{}: camera size {}x{}: width and height must be positive", backend, s.width,
-                       s.height);
+    return error_message(
+        fmt::format("{}: camera size {}x{}: width and height must be positive", backend, s.width, s.height));
   }
   if (!std::isfinite(s.fps) || s.fps <= 0.0)
-    return fmt::format("{}: camera fps {} must be positive", backend, s.fps);
+    return error_message(fmt::format("{}: camera fps {} must be positive", backend, s.fps));
   if (s.stale_timeout_ms <= 0) {
-    return fmt::format("{}: stale_timeout_ms {} must be positive", backend, s.stale_timeout_ms);
+    return error_message(
+        fmt::format("{}: stale_timeout_ms {} must be positive", backend, s.stale_timeout_ms));
   }
   if (s.backend == BackendKind::v4l2 && !s.id.empty() && s.id.front() != '/') {
-    return fmt::format("v4l2: camera id '{}' is not a device path such as /dev/video0", s.id);
+    return error_message(fmt::format("v4l2: camera id '{}' is not a device path such as /dev/video0", s.id));
   }
   if (s.backend == BackendKind::dc1394 && !s.id.empty() && !parse_dc1394_guid(s.id)) {
-    return fmt::format(
-        "dc1394: camera id '{}' is not a GUID of 1 to 16 hexadecimal digits (e.g. 00b09d0100a1b2c3)", s.id);
+    return error_message(fmt::format(
+        "dc1394: camera id '{}' is not a GUID of 1 to 16 hexadecimal digits (e.g. 00b09d0100a1b2c3)", s.id));
   }
   return {};
 }
@@ -49,7 +50,7 @@ Result<std::unique_ptr<Camera>> make_camera(const CameraOptions& settings, Camer
         "camera backend 'replay' is not a live camera: its frames come from the recording "
         "(make_recorded_camera)");
   }
-  if (auto problem = settings_problem(settings); !problem.empty()) return error_message(std::move(problem));
+  if (auto checked = check_settings(settings); !checked) return checked.errors();
 
   std::unique_ptr<CameraBackend> backend;
   switch (settings.backend) {

@@ -7,10 +7,10 @@
 
 #include <algorithm>
 #include <array>
+// clang-format off: the order matters
 #include <utility>  // before Asio: Boost 1.74 uses std::exchange without including it
-
 #include <boost/asio.hpp>
-
+// clang-format on
 #include <cerrno>
 #include <charconv>
 #include <climits>
@@ -23,6 +23,7 @@
 #include "ugvwatch/common/escape.hpp"
 #include "ugvwatch/common/logging.hpp"
 #include "ugvwatch/common/repeat_limiter.hpp"
+#include "ugvwatch/common/result.hpp"
 #include "ugvwatch/common/unique_fd.hpp"
 #include "ugvwatch/hokuyo/scan_stream.hpp"
 #include "ugvwatch/hokuyo/scip_handshake.hpp"
@@ -52,53 +53,48 @@ speed_t termios_speed(int baud) {
   }
 }
 
-// What one attempt to open the serial device gave: the descriptor, or why not.
+// An open serial device: its descriptor and the node the path led to on this open (a by-id
+// link's target).
 struct OpenedDevice {
   UniqueFd fd;
-  std::string resolved;  // the node the path led to on this open (a by-id link's target)
-  std::string error;
+  std::string resolved;
 };
 
 // Opens `path` as a raw 8N1 serial line, exclusively. Runs on the opener thread, never on the
 // I/O thread: open(2) of a USB CDC-ACM node waits for control transfers to the device.
-OpenedDevice open_serial_device(const std::string& path, int baud) {
-  OpenedDevice result;
+Result<OpenedDevice> open_serial_device(const std::string& path, int baud) {
+  OpenedDevice device;
   // Resolved on every open, so that a stable name follows the scanner to its new ttyACM number.
   if (char* real = ::realpath(path.c_str(), nullptr)) {
-    result.resolved = real;
+    device.resolved = real;
     std::free(real);
   }
   const int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) {
     const int e = errno;
-    const std::string named = result.resolved.empty() || result.resolved == path
+    const std::string named = device.resolved.empty() || device.resolved == path
                                   ? "serial device " + path
-                                  : "serial device " + path + " (" + result.resolved + ")";
+                                  : "serial device " + path + " (" + device.resolved + ")";
     switch (e) {
       case EBUSY:
-        result.error = named + " is busy: another process holds it open (ModemManager, a terminal, "
-                               "another driver); see docs/design.md, \"Serial transport\"";
-        break;
+        return error_message(named +
+                             " is busy: another process holds it open (ModemManager, a terminal, "
+                             "another driver); see docs/design.md, \"Serial transport\"");
       case EACCES:
       case EPERM:
-        result.error = named + ": permission denied (the user needs the group dialout)";
-        break;
+        return error_message(named + ": permission denied (the user needs the group dialout)");
       case ENOENT:
       case ENODEV:
       case ENXIO:
-        result.error = named + " is not there (unplugged?): " + std::strerror(e);
-        break;
-      default: result.error = "cannot open " + named + ": " + std::strerror(e);
+        return error_message(named + " is not there (unplugged?): " + std::strerror(e));
+      default:
+        return error_message("cannot open " + named + ": " + std::strerror(e));
     }
-    return result;
   }
-  result.fd = UniqueFd(fd);
+  device.fd = UniqueFd(fd);  // closes it on every way out below
   termios tio{};
-  if (::tcgetattr(fd, &tio) != 0) {
-    result.error = path + " is not a serial device: " + std::strerror(errno);
-    result.fd.reset();
-    return result;
-  }
+  if (::tcgetattr(fd, &tio) != 0)
+    return error_message(path + " is not a serial device: " + std::strerror(errno));
   // Nobody else may open it while we stream: a second reader would take half of every reply.
   ::ioctl(fd, TIOCEXCL);
   // Raw: SCIP is bytes and LFs, no echo, no CR/LF translation, no flow control characters.
@@ -109,13 +105,11 @@ OpenedDevice open_serial_device(const std::string& path, int baud) {
   ::cfsetispeed(&tio, termios_speed(baud));
   ::cfsetospeed(&tio, termios_speed(baud));
   if (::tcsetattr(fd, TCSANOW, &tio) != 0) {
-    result.error = "cannot set " + path + " to raw mode: " + std::strerror(errno);
-    result.fd.reset();
-    return result;
+    return error_message("cannot set " + path + " to raw mode: " + std::strerror(errno));
   }
   // Whatever a previous client left in the buffers (a stream still running) is not ours.
   ::tcflush(fd, TCIOFLUSH);
-  return result;
+  return device;
 }
 
 }  // namespace
@@ -225,16 +219,18 @@ class HokuyoDriver::Session {
   // keeps the I/O loop alive meanwhile, so that stop() waits for an open in flight and closes it.
   void open_device() {
     asio::post(opener_, [this, attempt = ++open_attempt_, work = asio::make_work_guard(io_)]() mutable {
-      auto opened = std::make_shared<OpenedDevice>(open_serial_device(options_.device, options_.baud));
+      auto opened =
+          std::make_shared<Result<OpenedDevice>>(open_serial_device(options_.device, options_.baud));
       asio::post(io_, [this, attempt, opened, work = std::move(work)] {
         if (stopping_ || attempt != open_attempt_) return;  // the descriptor closes with `opened`
-        if (!opened->error.empty()) return fail(opened->error);
+        if (!*opened) return fail(opened->error_text());
+        auto& device = opened->value();
         error_code ec;
-        serial_.assign(opened->fd.get(), ec);
+        serial_.assign(device.fd.get(), ec);
         if (ec) return fail("cannot use " + options_.device + ": " + ec.message());
-        (void)opened->fd.release();
-        if (!opened->resolved.empty() && opened->resolved != options_.device)
-          spdlog::info("laser {}: opened {}", address_, opened->resolved);
+        (void)device.fd.release();
+        if (!device.resolved.empty() && device.resolved != options_.device)
+          spdlog::info("laser {}: opened {}", address_, device.resolved);
         on_connected();
       });
     });

@@ -45,12 +45,12 @@ std::optional<ScanRequest> parse_scan_echo(std::string_view echo_body) {
   return r;
 }
 
-std::string decode_scan(const ScipResponse& reply, const ScanRequest& request, DecodedScan& out) {
-  if (reply.lines.empty()) return "scan reply has no timestamp line";
+Status decode_scan(const ScipResponse& reply, const ScanRequest& request, DecodedScan& out) {
+  if (reply.lines.empty()) return error_message("scan reply has no timestamp line");
   const auto stamp = verify_data_line(reply.lines[0]);
   // The checksum does not cover the alphabet: a valid sum over characters outside it is possible.
   const auto timestamp = stamp && stamp->size() == 4 ? decode_value(*stamp) : std::nullopt;
-  if (!timestamp) return "bad timestamp line " + quote_bytes(reply.lines[0]);
+  if (!timestamp) return error_message("bad timestamp line " + quote_bytes(reply.lines[0]));
   out.timestamp_ms = *timestamp;
 
   const int width = request.encoding_width();
@@ -68,9 +68,9 @@ std::string decode_scan(const ScipResponse& reply, const ScanRequest& request, D
   std::size_t chars = 0;
   for (std::size_t i = 1; i < reply.lines.size(); ++i) {
     const auto body = verify_data_line(reply.lines[i]);
-    if (!body) return "bad checksum on data line " + std::to_string(i);
+    if (!body) return error_message("bad checksum on data line " + std::to_string(i));
     if (body->size() > static_cast<std::size_t>(kMaxDataLineLength)) {
-      return "data line " + std::to_string(i) + " is longer than 64 characters";
+      return error_message("data line " + std::to_string(i) + " is longer than 64 characters");
     }
     chars += body->size();
     if (chars > expected_chars) break;
@@ -78,11 +78,13 @@ std::string decode_scan(const ScipResponse& reply, const ScanRequest& request, D
       group[in_group++] = c;
       if (in_group != per_step) continue;
       const auto range = decode_value(std::string_view(group, static_cast<std::size_t>(width)));
-      if (!range) return "character outside the SCIP alphabet in data line " + std::to_string(i);
+      if (!range)
+        return error_message("character outside the SCIP alphabet in data line " + std::to_string(i));
       out.ranges_mm[value_index] = *range;
       if (request.with_intensity()) {
         const auto intensity = decode_value(std::string_view(group + width, static_cast<std::size_t>(width)));
-        if (!intensity) return "character outside the SCIP alphabet in data line " + std::to_string(i);
+        if (!intensity)
+          return error_message("character outside the SCIP alphabet in data line " + std::to_string(i));
         out.intensities[value_index] = *intensity;
       }
       ++value_index;
@@ -90,8 +92,9 @@ std::string decode_scan(const ScipResponse& reply, const ScanRequest& request, D
     }
   }
   if (chars != expected_chars) {
-    return "scan has " + std::to_string(chars) + " data characters, expected " + std::to_string(expected_chars) +
-           " for steps " + std::to_string(request.start_step) + ".." + std::to_string(request.end_step);
+    return error_message("scan has " + std::to_string(chars) + " data characters, expected " +
+                         std::to_string(expected_chars) + " for steps " + std::to_string(request.start_step) +
+                         ".." + std::to_string(request.end_step));
   }
   return {};
 }

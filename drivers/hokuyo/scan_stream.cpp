@@ -115,11 +115,11 @@ void ScanStream::handle_reply(const ScipResponse& reply) {
     std::erase_if(sent_, [](const SentCommand& s) { return is_streaming_scan(s.echo); });
   } else if (command == "PP" && reply.status == "00") {
     auto parsed = parse_parameters(reply);
-    if (parsed.parameters) {
-      parameters_ = parsed.parameters;
+    if (parsed) {
+      parameters_ = std::move(parsed).value();
       clock_.set_scan_period(parameters_->geometry(0).scan_period_ns);
     } else {
-      problem("PP reply rejected: " + parsed.error);
+      problem("PP reply rejected: " + parsed.error_text());
     }
   } else if (command == "TM") {
     handle_time_reply(reply, *sent_ns);
@@ -168,9 +168,9 @@ void ScanStream::handle_scan_reply(const ScipResponse& reply) {
     problem("scan received before the sensor parameters (PP)");
     return;
   }
-  if (const auto error = decode_scan(reply, *request, decoded_); !error.empty()) {
+  if (const auto decoded = decode_scan(reply, *request, decoded_); !decoded) {
     ++counters_.dropped_scans;
-    problem(error);
+    problem(decoded.error_text());
     return;
   }
   if (time_adjust_mode_) clock_.finish_sync();  // a stream without TM2: use the samples taken

@@ -10,14 +10,15 @@ namespace ugvwatch::hokuyo {
 ScipHandshake::ScipHandshake(StreamRequest request, StepRange steps, std::string tag)
     : request_(request), steps_(steps), tag_(std::move(tag)) {}
 
-std::string ScipHandshake::resolve_steps(const SensorParameters& sensor) {
+Status ScipHandshake::resolve_steps(const SensorParameters& sensor) {
   const int first = steps_.first.value_or(sensor.first_step);
   const int last = steps_.last.value_or(sensor.last_step);
   if (first < sensor.first_step || last > sensor.last_step || first > last) {
     // What matters first: a heartbeat carries the first 120 bytes of it.
-    return "steps " + std::to_string(first) + ".." + std::to_string(last) + " requested, outside the sensor's PP (AMIN " +
-           std::to_string(sensor.first_step) + ", AMAX " + std::to_string(sensor.last_step) + ", " +
-           escape_bytes(sensor.model) + "): set first_step/last_step within it, or leave them unset";
+    return error_message("steps " + std::to_string(first) + ".." + std::to_string(last) +
+                         " requested, outside the sensor's PP (AMIN " + std::to_string(sensor.first_step) +
+                         ", AMAX " + std::to_string(sensor.last_step) + ", " + escape_bytes(sensor.model) +
+                         "): set first_step/last_step within it, or leave them unset");
   }
   request_.start_step = first;
   request_.end_step = last;
@@ -82,13 +83,13 @@ ScipHandshake::Step ScipHandshake::on_reply(const ScipResponse& reply) {
     case Stage::parameters: {
       if (status != "00") return refuse("PP");
       auto parsed = parse_parameters(reply);
-      if (!parsed.parameters) {
-        step.failure = "PP reply unreadable: " + parsed.error;
+      if (!parsed) {
+        step.failure = "PP reply unreadable: " + parsed.error_text();
         return step;
       }
-      parameters_ = parsed.parameters;
-      if (auto problem = resolve_steps(*parameters_); !problem.empty()) {
-        step.failure = std::move(problem);
+      parameters_ = std::move(parsed).value();
+      if (const auto fits = resolve_steps(*parameters_); !fits) {
+        step.failure = fits.error_text();
         step.configuration = true;
         return step;
       }

@@ -20,22 +20,21 @@ ScanGeometry SensorParameters::geometry(int scan_first_step) const {
   return g;
 }
 
-InfoParseResult parse_info_reply(const ScipResponse& reply) {
-  InfoParseResult result;
+Result<std::map<std::string, std::string>> parse_info_reply(const ScipResponse& reply) {
+  std::map<std::string, std::string> fields;
   for (const auto& line : reply.lines) {
     const auto body = verify_parameter_line(line);
     if (!body) {
-      result.error = "bad checksum or format in " + escape_bytes(reply.command()) + " line " + quote_bytes(line);
-      return result;
+      return error_message("bad checksum or format in " + escape_bytes(reply.command()) + " line " +
+                           quote_bytes(line));
     }
     const auto colon = body->find(':');
     if (colon == std::string_view::npos) {
-      result.error = escape_bytes(reply.command()) + " line " + quote_bytes(line) + " has no ':'";
-      return result;
+      return error_message(escape_bytes(reply.command()) + " line " + quote_bytes(line) + " has no ':'");
     }
-    result.fields.emplace(std::string(body->substr(0, colon)), std::string(body->substr(colon + 1)));
+    fields.emplace(std::string(body->substr(0, colon)), std::string(body->substr(colon + 1)));
   }
-  return result;
+  return fields;
 }
 
 namespace {
@@ -55,37 +54,29 @@ Status parse_number(const std::map<std::string, std::string>& fields, const char
 
 }  // namespace
 
-ParametersParseResult parse_parameters(const ScipResponse& reply) {
-  ParametersParseResult result;
+Result<SensorParameters> parse_parameters(const ScipResponse& reply) {
   const auto info = parse_info_reply(reply);
-  if (!info.error.empty()) {
-    result.error = info.error;
-    return result;
-  }
+  if (!info) return info.errors();
+  const auto& fields = info.value();
   SensorParameters p;
-  if (const auto it = info.fields.find("MODL"); it != info.fields.end()) p.model = it->second;
+  if (const auto it = fields.find("MODL"); it != fields.end()) p.model = it->second;
   // All fields are read; the first one in this order that fails is the one reported.
-  const Status parsed[] = {parse_number(info.fields, "DMIN", p.min_range_mm),
-                           parse_number(info.fields, "DMAX", p.max_range_mm),
-                           parse_number(info.fields, "ARES", p.angular_resolution),
-                           parse_number(info.fields, "AMIN", p.first_step),
-                           parse_number(info.fields, "AMAX", p.last_step),
-                           parse_number(info.fields, "AFRT", p.front_step),
-                           parse_number(info.fields, "SCAN", p.rpm)};
+  const Status parsed[] = {parse_number(fields, "DMIN", p.min_range_mm),
+                           parse_number(fields, "DMAX", p.max_range_mm),
+                           parse_number(fields, "ARES", p.angular_resolution),
+                           parse_number(fields, "AMIN", p.first_step),
+                           parse_number(fields, "AMAX", p.last_step),
+                           parse_number(fields, "AFRT", p.front_step),
+                           parse_number(fields, "SCAN", p.rpm)};
   for (const auto& field : parsed) {
-    if (!field) {
-      result.error = field.error_text();
-      return result;
-    }
+    if (!field) return field.errors();
   }
   if (p.angular_resolution <= 0 || p.last_step < p.first_step || p.rpm <= 0 || p.max_range_mm <= p.min_range_mm) {
-    result.error = "PP values are inconsistent (ARES " + std::to_string(p.angular_resolution) + ", AMIN " +
-                   std::to_string(p.first_step) + ", AMAX " + std::to_string(p.last_step) + ", SCAN " +
-                   std::to_string(p.rpm) + ")";
-    return result;
+    return error_message("PP values are inconsistent (ARES " + std::to_string(p.angular_resolution) +
+                         ", AMIN " + std::to_string(p.first_step) + ", AMAX " + std::to_string(p.last_step) +
+                         ", SCAN " + std::to_string(p.rpm) + ")");
   }
-  result.parameters = p;
-  return result;
+  return p;
 }
 
 }  // namespace ugvwatch::hokuyo

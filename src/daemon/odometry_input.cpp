@@ -29,33 +29,21 @@ Result<double> bounded_number(const nlohmann::json& object, const char* key, dou
 
 }  // namespace
 
-OdometryParse parse_odometry(std::string_view datagram) {
-  OdometryParse out;
+Result<OdometrySample> parse_odometry(std::string_view datagram) {
   const auto root = nlohmann::json::parse(datagram.begin(), datagram.end(), nullptr, false);
-  if (root.is_discarded() || !root.is_object()) {
-    out.problem = "not a JSON object";
-    return out;
-  }
+  if (root.is_discarded() || !root.is_object()) return error_message("not a JSON object");
   const auto type = root.find("type");
   if (type == root.end() || !type->is_string() || type->get<std::string>() != "odometry") {
-    out.problem = "\"type\" is not \"odometry\"";
-    return out;
+    return error_message("\"type\" is not \"odometry\"");
   }
-  OdometrySample sample;
   const auto v = bounded_number(root, "v", kMaxSpeedMps);
-  if (!v) {
-    out.problem = v.error_text();
-    return out;
-  }
+  if (!v) return v.errors();
   const auto w = bounded_number(root, "w", kMaxYawRateRps);
-  if (!w) {
-    out.problem = w.error_text();
-    return out;
-  }
+  if (!w) return w.errors();
+  OdometrySample sample;
   sample.speed_mps = *v;
   sample.yaw_rate_rps = *w;
-  out.sample = sample;
-  return out;
+  return sample;
 }
 
 output::Result<std::unique_ptr<OdometryInput>> OdometryInput::open(const std::string& address) {
@@ -97,16 +85,16 @@ void OdometryInput::receive_one() {
   }
   if (!got.value()) return;
   auto parsed = parse_odometry(got.value()->bytes);
-  if (!parsed.sample) {
+  if (!parsed) {
     if (rejected_++ % 100 == 0) {
       spdlog::warn("odometry: a datagram from {} ignored: {} ({} so far)", got.value()->source.to_string(),
-                   parsed.problem, rejected_.load());
+                   parsed.error_text(), rejected_.load());
     }
     return;
   }
-  parsed.sample->received_ns = realtime_ns();
+  parsed->received_ns = realtime_ns();
   std::lock_guard lock(mutex_);
-  latest_ = parsed.sample;
+  latest_ = parsed.value();
   ++accepted_;
 }
 

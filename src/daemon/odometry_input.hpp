@@ -13,6 +13,7 @@
 #include <string_view>
 #include <thread>
 
+#include "ugvwatch/common/result.hpp"
 #include "ugvwatch/output/datagram_receiver.hpp"
 
 namespace ugvwatch::daemon {
@@ -23,12 +24,8 @@ struct OdometrySample {
   std::int64_t received_ns = 0;
 };
 
-// What a datagram says, or why it is not an odometry message.
-struct OdometryParse {
-  std::optional<OdometrySample> sample;
-  std::string problem;
-};
-[[nodiscard]] OdometryParse parse_odometry(std::string_view datagram);
+// What a datagram says (received_ns unset), or why it is not an odometry message.
+[[nodiscard]] Result<OdometrySample> parse_odometry(std::string_view datagram);
 
 class OdometryInput {
  public:

@@ -71,7 +71,7 @@ TEST_CASE("an MD reply decodes to its ranges, error codes kept", "[scip][codec]"
   CHECK(request->end_step == 2);
   CHECK(request->value_count() == 3);
   DecodedScan scan;
-  REQUIRE(decode_scan(r, *request, scan).empty());
+  REQUIRE(decode_scan(r, *request, scan).ok());
   CHECK(scan.timestamp_ms == 16000000u);
   CHECK(scan.ranges_mm == std::vector<std::uint32_t>{5432, 1234, 22});
 }
@@ -87,7 +87,7 @@ TEST_CASE("data split over 64-character lines is reassembled across the boundary
   const auto request = parse_scan_echo(replies[0].echo_body());
   REQUIRE(request);
   DecodedScan scan;
-  REQUIRE(decode_scan(replies[0], *request, scan).empty());
+  REQUIRE(decode_scan(replies[0], *request, scan).ok());
   REQUIRE(scan.ranges_mm.size() == 30);
   for (std::size_t i = 0; i < 30; ++i) CHECK(scan.ranges_mm[i] == 1000 + 7 * i);
 }
@@ -99,7 +99,7 @@ TEST_CASE("an ME reply interleaves range and intensity", "[scip][codec]") {
   REQUIRE(request);
   CHECK(request->with_intensity());
   DecodedScan scan;
-  REQUIRE(decode_scan(replies[0], *request, scan).empty());
+  REQUIRE(decode_scan(replies[0], *request, scan).ok());
   CHECK(scan.ranges_mm == std::vector<std::uint32_t>{3000, 25000});
   CHECK(scan.intensities == std::vector<std::uint32_t>{1500, 800});
 }
@@ -109,19 +109,22 @@ TEST_CASE("a scan with a bad checksum or wrong length is rejected with a reason"
   SECTION("data checksum") {
     const auto replies = parse_all("MD0000000201000\n99b\nm2@0?\n1Dh0CB00Fi\n\n");
     REQUIRE(replies.size() == 1);
-    CHECK(decode_scan(replies[0], *parse_scan_echo(replies[0].echo_body()), scan).find("checksum") !=
-          std::string::npos);
+    CHECK(decode_scan(replies[0], *parse_scan_echo(replies[0].echo_body()), scan)
+              .error_text()
+              .find("checksum") != std::string::npos);
   }
   SECTION("timestamp checksum") {
     const auto replies = parse_all("MD0000000201000\n99b\nm2@0@\n1Dh0CB00Fh\n\n");
-    CHECK(decode_scan(replies[0], *parse_scan_echo(replies[0].echo_body()), scan).find("timestamp") !=
-          std::string::npos);
+    CHECK(decode_scan(replies[0], *parse_scan_echo(replies[0].echo_body()), scan)
+              .error_text()
+              .find("timestamp") != std::string::npos);
   }
   SECTION("one value short") {
     // Steps 0..3 requested, three values sent.
     const auto replies = parse_all("MD0000000301000\n99b\nm2@0?\n1Dh0CB00Fh\n\n");
-    CHECK(decode_scan(replies[0], *parse_scan_echo(replies[0].echo_body()), scan).find("expected 12") !=
-          std::string::npos);
+    CHECK(decode_scan(replies[0], *parse_scan_echo(replies[0].echo_body()), scan)
+              .error_text()
+              .find("expected 12") != std::string::npos);
   }
 }
 
@@ -169,8 +172,8 @@ TEST_CASE("PP reply gives the sensor geometry", "[scip][codec]") {
       "SCAN:2400;U\n\n");
   REQUIRE(replies.size() == 1);
   const auto parsed = parse_parameters(replies[0]);
-  REQUIRE(parsed.parameters);
-  const auto& p = *parsed.parameters;
+  REQUIRE(parsed.ok());
+  const auto& p = parsed.value();
   CHECK(p.model == "UTM-30LX-EW");
   CHECK(p.min_range_mm == 23);
   CHECK(p.max_range_mm == 60000);
@@ -188,8 +191,8 @@ TEST_CASE("PP reply with a corrupt line names it", "[scip][codec]") {
   const auto replies = parse_all("PP\n00P\nDMIN:23;8\n\n");
   REQUIRE(replies.size() == 1);
   const auto parsed = parse_parameters(replies[0]);
-  CHECK_FALSE(parsed.parameters);
-  CHECK(parsed.error.find("DMIN:23;8") != std::string::npos);
+  REQUIRE_FALSE(parsed.ok());
+  CHECK(parsed.error_text().find("DMIN:23;8") != std::string::npos);
 }
 
 TEST_CASE("status meanings are looked up per command", "[scip][codec]") {

@@ -101,17 +101,17 @@ class Dc1394OpenCamera final : public OpenCamera {
     if (context_ != nullptr) dc1394_free(context_);
   }
 
-  std::string start() {
+  Status start() {
     const auto wanted_guid = settings_.id.empty() ? std::nullopt : parse_dc1394_guid(settings_.id);
     const std::string not_found = settings_.id.empty()
                                       ? std::string("dc1394: no camera found")
                                       : fmt::format("dc1394: no camera '{}' found", settings_.id);
     context_ = dc1394_new();
     if (context_ == nullptr)
-      return not_found + ": libdc1394 cannot be initialised (no FireWire or USB access)";
+      return error_message(not_found + ": libdc1394 cannot be initialised (no FireWire or USB access)");
     dc1394camera_list_t* list = nullptr;
     if (const auto e = dc1394_camera_enumerate(context_, &list); e != DC1394_SUCCESS) {
-      return fmt::format("{}: enumerating the bus failed: {}", not_found, error_text(e));
+      return error_message(fmt::format("{}: enumerating the bus failed: {}", not_found, error_text(e)));
     }
     std::optional<std::uint64_t> guid;
     const std::uint32_t count = list->num;
@@ -122,9 +122,10 @@ class Dc1394OpenCamera final : public OpenCamera {
       }
     }
     dc1394_camera_free_list(list);
-    if (!guid) return fmt::format("{} ({} IIDC camera(s) on the bus)", not_found, count);
+    if (!guid) return error_message(fmt::format("{} ({} IIDC camera(s) on the bus)", not_found, count));
     camera_ = dc1394_camera_new(context_, *guid);
-    if (camera_ == nullptr) return fmt::format("dc1394: camera {:016x} found but cannot be opened", *guid);
+    if (camera_ == nullptr)
+      return error_message(fmt::format("dc1394: camera {:016x} found but cannot be opened", *guid));
     // Vendor and model are the camera's strings: escaped for the log lines that carry the label.
     label_ = fmt::format("{:016x} ({} {})", *guid, escape_bytes(camera_->vendor ? camera_->vendor : "?"),
                          escape_bytes(camera_->model ? camera_->model : "?"));
@@ -136,11 +137,13 @@ class Dc1394OpenCamera final : public OpenCamera {
     features();
     if (const auto e = dc1394_capture_setup(camera_, kDmaBuffers, DC1394_CAPTURE_FLAGS_DEFAULT);
         e != DC1394_SUCCESS) {
-      return fmt::format("dc1394: camera {}: DMA capture setup failed: {}", label_, error_text(e));
+      return error_message(
+          fmt::format("dc1394: camera {}: DMA capture setup failed: {}", label_, error_text(e)));
     }
     capturing_ = true;
     if (const auto e = dc1394_video_set_transmission(camera_, DC1394_ON); e != DC1394_SUCCESS) {
-      return fmt::format("dc1394: camera {}: cannot start the transmission: {}", label_, error_text(e));
+      return error_message(
+          fmt::format("dc1394: camera {}: cannot start the transmission: {}", label_, error_text(e)));
     }
     transmitting_ = true;
     refresh_exposure();
@@ -385,8 +388,7 @@ class Dc1394Backend final : public CameraBackend {
 
   Result<std::unique_ptr<OpenCamera>> open(const std::atomic<bool>& /*stop_requested*/) override {
     auto camera = std::make_unique<Dc1394OpenCamera>(settings_);
-    std::string error = camera->start();
-    if (!error.empty()) return error_message(std::move(error));
+    if (auto started = camera->start(); !started) return started.errors();
     return std::unique_ptr<OpenCamera>(std::move(camera));
   }
 

@@ -86,32 +86,34 @@ class V4l2OpenCamera final : public OpenCamera {
     if (fd_ >= 0) ::close(fd_);
   }
 
-  // Empty on success, else the sentence why the camera cannot stream.
-  std::string start() {
+  // Fails with the sentence why the camera cannot stream.
+  Status start() {
     fd_ = ::open(path_.c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC);
     if (fd_ < 0) {
       if (errno == ENOENT || errno == ENODEV || errno == ENXIO) {
-        return fmt::format("v4l2: no camera '{}' found: {}", path_, errno_text());
+        return error_message(fmt::format("v4l2: no camera '{}' found: {}", path_, errno_text()));
       }
-      return fmt::format("v4l2: cannot open camera '{}': {}", path_, errno_text());
+      return error_message(fmt::format("v4l2: cannot open camera '{}': {}", path_, errno_text()));
     }
     v4l2_capability cap{};
     if (xioctl(fd_, VIDIOC_QUERYCAP, &cap) < 0) {
-      return fmt::format("v4l2: '{}' is not a V4L2 device (VIDIOC_QUERYCAP: {})", path_, errno_text());
+      return error_message(
+          fmt::format("v4l2: '{}' is not a V4L2 device (VIDIOC_QUERYCAP: {})", path_, errno_text()));
     }
     card_ = escape_bytes(reinterpret_cast<const char*>(cap.card));  // the driver's string, logged
     const std::uint32_t caps =
         (cap.capabilities & V4L2_CAP_DEVICE_CAPS) != 0 ? cap.device_caps : cap.capabilities;
     if ((caps & V4L2_CAP_VIDEO_CAPTURE) == 0 || (caps & V4L2_CAP_STREAMING) == 0) {
-      return fmt::format("v4l2: '{}' ({}) is not a streaming video capture device", path_, card_);
+      return error_message(
+          fmt::format("v4l2: '{}' ({}) is not a streaming video capture device", path_, card_));
     }
-    if (auto e = choose_format(); !e.empty()) return e;
+    if (auto e = choose_format(); !e) return e;
     frame_rate();
     exposure_and_gain();
-    if (auto e = map_buffers(); !e.empty()) return e;
+    if (auto e = map_buffers(); !e) return e;
     v4l2_buf_type type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
     if (xioctl(fd_, VIDIOC_STREAMON, &type) < 0) {
-      return fmt::format("v4l2: camera '{}': VIDIOC_STREAMON failed: {}", path_, errno_text());
+      return error_message(fmt::format("v4l2: camera '{}': VIDIOC_STREAMON failed: {}", path_, errno_text()));
     }
     streaming_ = true;
     refresh_exposure();
@@ -157,7 +159,7 @@ class V4l2OpenCamera final : public OpenCamera {
     return result;
   }
 
-  std::string choose_format() {
+  Status choose_format() {
     std::vector<std::uint32_t> offered;
     v4l2_fmtdesc desc{};
     desc.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
@@ -173,8 +175,9 @@ class V4l2OpenCamera final : public OpenCamera {
     if (chosen == nullptr) {
       std::string list;
       for (auto code : offered) list += (list.empty() ? "" : ", ") + fourcc_text(code);
-      return fmt::format("v4l2: camera '{}' ({}) offers none of GREY, Y16, YUYV, MJPEG (it offers: {})",
-                         path_, card_, list.empty() ? "nothing" : list);
+      return error_message(
+          fmt::format("v4l2: camera '{}' ({}) offers none of GREY, Y16, YUYV, MJPEG (it offers: {})", path_,
+                      card_, list.empty() ? "nothing" : list));
     }
     v4l2_format f{};
     f.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
@@ -183,12 +186,12 @@ class V4l2OpenCamera final : public OpenCamera {
     f.fmt.pix.pixelformat = chosen->fourcc;
     f.fmt.pix.field = V4L2_FIELD_NONE;
     if (xioctl(fd_, VIDIOC_S_FMT, &f) < 0) {
-      return fmt::format("v4l2: camera '{}': VIDIOC_S_FMT {} {}x{} failed: {}", path_, chosen->name,
-                         settings_.width, settings_.height, errno_text());
+      return error_message(fmt::format("v4l2: camera '{}': VIDIOC_S_FMT {} {}x{} failed: {}", path_,
+                                       chosen->name, settings_.width, settings_.height, errno_text()));
     }
     if (f.fmt.pix.pixelformat != chosen->fourcc) {
-      return fmt::format("v4l2: camera '{}' replaced format {} by {}", path_, chosen->name,
-                         fourcc_text(f.fmt.pix.pixelformat));
+      return error_message(fmt::format("v4l2: camera '{}' replaced format {} by {}", path_, chosen->name,
+                                       fourcc_text(f.fmt.pix.pixelformat)));
     }
     fourcc_ = chosen->fourcc;
     format_ = chosen->format;
@@ -257,16 +260,17 @@ class V4l2OpenCamera final : public OpenCamera {
     }
   }
 
-  std::string map_buffers() {
+  Status map_buffers() {
     v4l2_requestbuffers req{};
     req.count = kBufferCount;
     req.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
     req.memory = V4L2_MEMORY_MMAP;
     if (xioctl(fd_, VIDIOC_REQBUFS, &req) < 0) {
-      return fmt::format("v4l2: camera '{}' cannot stream to mapped buffers (VIDIOC_REQBUFS: {})", path_,
-                         errno_text());
+      return error_message(fmt::format(
+          "v4l2: camera '{}' cannot stream to mapped buffers (VIDIOC_REQBUFS: {})", path_, errno_text()));
     }
-    if (req.count < 2) return fmt::format("v4l2: camera '{}' granted only {} buffer(s)", path_, req.count);
+    if (req.count < 2)
+      return error_message(fmt::format("v4l2: camera '{}' granted only {} buffer(s)", path_, req.count));
     buffers_.resize(req.count);
     for (std::uint32_t i = 0; i < req.count; ++i) {
       v4l2_buffer buf{};
@@ -274,15 +278,18 @@ class V4l2OpenCamera final : public OpenCamera {
       buf.memory = V4L2_MEMORY_MMAP;
       buf.index = i;
       if (xioctl(fd_, VIDIOC_QUERYBUF, &buf) < 0) {
-        return fmt::format("v4l2: camera '{}': VIDIOC_QUERYBUF {} failed: {}", path_, i, errno_text());
+        return error_message(
+            fmt::format("v4l2: camera '{}': VIDIOC_QUERYBUF {} failed: {}", path_, i, errno_text()));
       }
       buffers_[i].length = buf.length;
       buffers_[i].start = ::mmap(nullptr, buf.length, PROT_READ | PROT_WRITE, MAP_SHARED, fd_, buf.m.offset);
       if (buffers_[i].start == MAP_FAILED) {
-        return fmt::format("v4l2: camera '{}': mapping buffer {} failed: {}", path_, i, errno_text());
+        return error_message(
+            fmt::format("v4l2: camera '{}': mapping buffer {} failed: {}", path_, i, errno_text()));
       }
       if (xioctl(fd_, VIDIOC_QBUF, &buf) < 0) {
-        return fmt::format("v4l2: camera '{}': VIDIOC_QBUF {} failed: {}", path_, i, errno_text());
+        return error_message(
+            fmt::format("v4l2: camera '{}': VIDIOC_QBUF {} failed: {}", path_, i, errno_text()));
       }
     }
     return {};
@@ -371,8 +378,9 @@ class V4l2Backend final : public CameraBackend {
     std::string error;
     for (const auto& path : paths) {
       auto camera = std::make_unique<V4l2OpenCamera>(path, settings_);
-      error = camera->start();
-      if (error.empty()) return std::unique_ptr<OpenCamera>(std::move(camera));
+      const auto started = camera->start();
+      if (started) return std::unique_ptr<OpenCamera>(std::move(camera));
+      error = started.error_text();
     }
     if (settings_.id.empty()) error = "v4l2: no camera found among /dev/video*: " + error;
     return error_message(std::move(error));

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "ugvwatch/common/result.hpp"
 #include "ugvwatch/hokuyo/scip_response.hpp"
 
 namespace ugvwatch::hokuyo {
@@ -38,7 +39,7 @@ struct DecodedScan {
 };
 
 // Decodes `reply` (which must carry data: status "99" for M*, "00" for G*) into `out`, reusing its
-// buffers. Returns an empty string on success, else why the scan must be dropped.
-[[nodiscard]] std::string decode_scan(const ScipResponse& reply, const ScanRequest& request, DecodedScan& out);
+// buffers. The error says why the scan must be dropped.
+[[nodiscard]] Status decode_scan(const ScipResponse& reply, const ScanRequest& request, DecodedScan& out);
 
 }  // namespace ugvwatch::hokuyo

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "ugvwatch/common/result.hpp"
 #include "ugvwatch/hokuyo/scip_commands.hpp"
 #include "ugvwatch/hokuyo/scip_response.hpp"
 #include "ugvwatch/hokuyo/sensor_info.hpp"
@@ -54,8 +55,8 @@ class ScipHandshake {
   std::string issue(Stage stage);
   std::string command_for(Stage stage) const;
 
-  // Empty when the range fits the sensor; otherwise why it does not.
-  std::string resolve_steps(const SensorParameters& sensor);
+  // Fails, saying why, when the configured range does not fit the sensor.
+  Status resolve_steps(const SensorParameters& sensor);
 
   StreamRequest request_;
   StepRange steps_;

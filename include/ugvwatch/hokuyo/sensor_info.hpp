@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "ugvwatch/common/result.hpp"
 #include "ugvwatch/hokuyo/scip_response.hpp"
 #include "ugvwatch/scan.hpp"
 
@@ -27,18 +28,11 @@ struct SensorParameters {
   friend bool operator==(const SensorParameters&, const SensorParameters&) = default;
 };
 
-// "KEY:value" pairs of a VV/PP/II reply, each line's checksum verified.
-struct InfoParseResult {
-  std::map<std::string, std::string> fields;
-  std::string error;  // empty when every line was valid
-};
-[[nodiscard]] InfoParseResult parse_info_reply(const ScipResponse& reply);
+// "KEY:value" pairs of a VV/PP/II reply, each line's checksum verified; the error names the first
+// line that is not valid.
+[[nodiscard]] Result<std::map<std::string, std::string>> parse_info_reply(const ScipResponse& reply);
 
-// SensorParameters from a PP reply; on failure `error` names the missing or bad field.
-struct ParametersParseResult {
-  std::optional<SensorParameters> parameters;
-  std::string error;
-};
-[[nodiscard]] ParametersParseResult parse_parameters(const ScipResponse& reply);
+// SensorParameters from a PP reply; the error names the missing or bad field.
+[[nodiscard]] Result<SensorParameters> parse_parameters(const ScipResponse& reply);
 
 }  // namespace ugvwatch::hokuyo

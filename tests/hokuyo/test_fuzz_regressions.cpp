@@ -32,11 +32,11 @@ TEST_CASE("fuzz regression: a scan timestamp with a character outside the SCIP a
   ugvwatch::hokuyo::ScanRequest request;
   request.command = "GD";
   ugvwatch::hokuyo::DecodedScan scan;
-  const auto error = ugvwatch::hokuyo::decode_scan(reply, request, scan);
-  CHECK(error == "bad timestamp line '" + kStampOutsideAlphabet + "'");
+  const auto decoded = ugvwatch::hokuyo::decode_scan(reply, request, scan);
+  CHECK(decoded.error_text() == "bad timestamp line '" + kStampOutsideAlphabet + "'");
 
   reply.lines[0] = checked("0000");  // the same reply with a valid stamp decodes
-  CHECK(ugvwatch::hokuyo::decode_scan(reply, request, scan).empty());
+  CHECK(ugvwatch::hokuyo::decode_scan(reply, request, scan).ok());
   CHECK(scan.ranges_mm == std::vector<std::uint32_t>{(0x01u << 12) | (0x14u << 6) | 0x38u});
 }
 
