@@ -8,14 +8,12 @@
 
 #include <atomic>
 #include <cstdint>
-#include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "ugvwatch/frame.hpp"
-#include "ugvwatch/common/spsc_pool_queue.hpp"
 #include "ugvwatch/replay/recording_writer.hpp"
+#include "ugvwatch/replay/slot_writer.hpp"
 
 namespace ugvwatch::camera {
 
@@ -52,17 +50,8 @@ class CameraRecorder {
     std::vector<std::byte> pixels;
   };
 
-  void write_loop();
-
-  replay::RecordingWriter& writer_;
-  common::SpscPoolQueue<Slot> queue_;
-  std::atomic<bool> stopping_{false};
   std::atomic<std::uint64_t> frames_{0};
-  std::atomic<std::uint64_t> overflows_{0};
-  std::atomic<std::uint64_t> failures_{0};
-  mutable std::mutex error_mutex_;
-  std::string last_error_;
-  std::thread thread_;
+  replay::SlotWriter<Slot> writer_;
 };
 
 }  // namespace ugvwatch::camera

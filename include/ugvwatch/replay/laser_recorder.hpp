@@ -8,16 +8,13 @@
 
 #include <atomic>
 #include <cstdint>
-#include <memory>
-#include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "ugvwatch/hokuyo/transport_events.hpp"
-#include "ugvwatch/common/spsc_pool_queue.hpp"
 #include "ugvwatch/replay/format.hpp"
 #include "ugvwatch/replay/recording_writer.hpp"
+#include "ugvwatch/replay/slot_writer.hpp"
 
 namespace ugvwatch::replay {
 
@@ -57,17 +54,9 @@ class LaserRecorder final : public hokuyo::TransportEventSink {
   };
 
   void push(LaserEventType type, std::int64_t host_ns, std::span<const char> bytes);
-  void write_loop();
 
-  RecordingWriter& writer_;
-  common::SpscPoolQueue<Slot> queue_;
-  std::atomic<bool> stopping_{false};
   std::atomic<std::uint64_t> events_{0};
-  std::atomic<std::uint64_t> overflows_{0};
-  std::atomic<std::uint64_t> failures_{0};
-  mutable std::mutex error_mutex_;
-  std::string last_error_;
-  std::thread thread_;
+  SlotWriter<Slot> writer_;
 };
 
 }  // namespace ugvwatch::replay
