@@ -72,5 +72,5 @@ if(UGVWATCH_FUZZ)
 endif()
 
 if(UGVWATCH_BUILD_TESTS)
-  ugvwatch_test(fuzz_corpus SOURCES corpus_test.cpp LIBS ugvwatch_fuzz_targets)
+  ugvwatch_test(test_fuzz_corpus SOURCES test_corpus.cpp LIBS ugvwatch_fuzz_targets SEQUENTIAL)
 endif()

@@ -12,7 +12,7 @@
 
 #include "aravis/gvcp_probe.hpp"
 
-namespace ugvwatch::test {
+namespace ugvwatch::testing {
 
 inline constexpr const char* kFakeCamera = "arv-fake-gv-camera-0.8";
 
@@ -49,4 +49,4 @@ inline bool fake_camera_usable() {
   return true;
 }
 
-}  // namespace ugvwatch::test
+}  // namespace ugvwatch::testing

@@ -8,7 +8,7 @@
 
 #include "ugvwatch/camera/camera.hpp"
 
-namespace ugvwatch::test {
+namespace ugvwatch::testing {
 
 class FrameLog {
  public:
@@ -64,4 +64,4 @@ class FrameLog {
   std::vector<std::pair<SensorState, std::string>> states_;
 };
 
-}  // namespace ugvwatch::test
+}  // namespace ugvwatch::testing

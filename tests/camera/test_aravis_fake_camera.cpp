@@ -11,15 +11,15 @@
 #include "aravis/gvcp_probe.hpp"
 #include "camera/fake_gige_camera.hpp"
 #include "camera/frame_log.hpp"
-#include "camera/wait_for.hpp"
 #include "support/child_process.hpp"
+#include "support/wait_for.hpp"
 #include "ugvwatch/camera/camera.hpp"
 
 using namespace ugvwatch;
 using namespace std::chrono_literals;
-using test::fake_camera_usable;
-using test::gvcp_answers;
-using test::kFakeCamera;
+using testing::fake_camera_usable;
+using testing::gvcp_answers;
+using testing::kFakeCamera;
 
 namespace {
 
@@ -45,7 +45,7 @@ TEST_CASE("camera: aravis streams from the fake GigE camera, notices it die and 
   const std::vector<std::string> command{kFakeCamera, "-i", "127.0.0.1"};
   auto fake = std::make_unique<testing::ChildProcess>(command, testing::ChildProcess::Output::discard);
   REQUIRE(fake->started());
-  REQUIRE(test::wait_for([] { return gvcp_answers(); }, 10s));
+  REQUIRE(testing::wait_for([] { return gvcp_answers(); }, 10s));
 
   camera::CameraOptions settings;
   settings.backend = camera::BackendKind::aravis;
@@ -59,22 +59,22 @@ TEST_CASE("camera: aravis streams from the fake GigE camera, notices it die and 
   timing.lost_after = 1000ms;
   timing.backoff_min = 100ms;
   timing.backoff_max = 500ms;
-  test::FrameLog log;
+  testing::FrameLog log;
   auto made = camera::make_camera(settings, log.callbacks(), timing);
   REQUIRE(made.ok());
   auto& cam = **made;
   cam.start();
 
-  REQUIRE(test::wait_for([&] { return log.frame_count() >= 10; }, 20s));
+  REQUIRE(testing::wait_for([&] { return log.frame_count() >= 10; }, 20s));
   CHECK(log.reported(SensorState::ok));
   check_ordered(log.frames());
 
   // The camera dies: the driver reports it down within a bounded time, and keeps trying.
   fake->kill();
-  REQUIRE(test::wait_for([&] { return cam.state() == SensorState::down; }, 15s));
+  REQUIRE(testing::wait_for([&] { return cam.state() == SensorState::down; }, 15s));
   CHECK_THAT(log.last_reason(), Catch::Contains("aravis"));
   const auto failures = cam.counters().open_failures;
-  REQUIRE(test::wait_for([&] { return cam.counters().open_failures > failures; }, 15s));
+  REQUIRE(testing::wait_for([&] { return cam.counters().open_failures > failures; }, 15s));
   CHECK_THAT(log.last_reason(), Catch::StartsWith("aravis: no camera '127.0.0.1' found"));
 
   // It comes back: the driver finds it again by itself and frames flow.
@@ -82,7 +82,7 @@ TEST_CASE("camera: aravis streams from the fake GigE camera, notices it die and 
   const auto reports_before = log.report_count();
   fake = std::make_unique<testing::ChildProcess>(command, testing::ChildProcess::Output::discard);
   REQUIRE(fake->started());
-  REQUIRE(test::wait_for([&] { return log.frame_count() >= before + 10; }, 30s));
+  REQUIRE(testing::wait_for([&] { return log.frame_count() >= before + 10; }, 30s));
   CHECK(log.reported(SensorState::ok, reports_before));
   CHECK(cam.counters().reconnects >= 1);
   cam.stop();
@@ -99,7 +99,7 @@ TEST_CASE("camera: a frame callback that throws leaves the aravis driver down wi
   if (!fake_camera_usable()) return;
   testing::ChildProcess fake({kFakeCamera, "-i", "127.0.0.1"}, testing::ChildProcess::Output::discard);
   REQUIRE(fake.started());
-  REQUIRE(test::wait_for([] { return gvcp_answers(); }, 10s));
+  REQUIRE(testing::wait_for([] { return gvcp_answers(); }, 10s));
 
   camera::CameraOptions settings;
   settings.backend = camera::BackendKind::aravis;
@@ -113,7 +113,7 @@ TEST_CASE("camera: a frame callback that throws leaves the aravis driver down wi
   timing.backoff_min = 100ms;
   timing.backoff_max = 500ms;
   // The consumer fails once, on the 5th frame, as a daemon's frame callback might (out of memory).
-  test::FrameLog log;
+  testing::FrameLog log;
   auto callbacks = log.callbacks();
   std::atomic<int> calls{0};
   callbacks.on_frame = [&, keep = callbacks.on_frame](const Frame& f) {
@@ -126,9 +126,9 @@ TEST_CASE("camera: a frame callback that throws leaves the aravis driver down wi
   cam.start();
 
   // Before, the exception left the driver thread and std::terminate ended the process.
-  REQUIRE(test::wait_for([&] { return calls >= 5; }, 20s));
+  REQUIRE(testing::wait_for([&] { return calls >= 5; }, 20s));
   std::size_t failed_at = 0;
-  REQUIRE(test::wait_for(
+  REQUIRE(testing::wait_for(
       [&] {
         const auto states = log.states();
         const auto failed = std::find_if(states.begin(), states.end(), [](const auto& s) {
@@ -139,7 +139,7 @@ TEST_CASE("camera: a frame callback that throws leaves the aravis driver down wi
       },
       5s));
   // Then it opens the camera again by itself and frames flow.
-  REQUIRE(test::wait_for([&] { return log.frame_count() >= 15; }, 20s));
+  REQUIRE(testing::wait_for([&] { return log.frame_count() >= 15; }, 20s));
   CHECK(log.reported(SensorState::ok, failed_at + 1));
   cam.stop();
   fake.kill();

@@ -10,15 +10,15 @@
 #include "aravis/aravis_backend.hpp"
 #include "aravis/gvcp_probe.hpp"
 #include "camera/fake_gige_camera.hpp"
-#include "camera/wait_for.hpp"
-#include "common/thread_count.hpp"
 #include "support/child_process.hpp"
+#include "support/thread_count.hpp"
+#include "support/wait_for.hpp"
 
 using namespace ugvwatch;
 using namespace std::chrono_literals;
-using test::fake_camera_usable;
-using test::gvcp_answers;
-using test::kFakeCamera;
+using testing::fake_camera_usable;
+using testing::gvcp_answers;
+using testing::kFakeCamera;
 
 namespace {
 
@@ -38,7 +38,7 @@ std::unique_ptr<camera::OpenCamera> open_camera(camera::CameraBackend& backend) 
   std::atomic<bool> never{false};
   Result<std::unique_ptr<camera::OpenCamera>> opened = error_message("not opened yet");
   // The fake camera answers discovery a moment before it accepts a controller.
-  test::wait_for([&] { return (opened = backend.open(never)).ok(); }, 10s);
+  testing::wait_for([&] { return (opened = backend.open(never)).ok(); }, 10s);
   INFO(opened.error_text());
   REQUIRE(opened.ok());
   return std::move(opened).value();
@@ -62,7 +62,7 @@ TEST_CASE("camera: aravis hands over a frame already received at once, even whil
   if (!fake_camera_usable()) return;
   testing::ChildProcess fake({kFakeCamera, "-i", "127.0.0.1"}, testing::ChildProcess::Output::discard);
   REQUIRE(fake.started());
-  REQUIRE(test::wait_for([] { return gvcp_answers(); }, 10s));
+  REQUIRE(testing::wait_for([] { return gvcp_answers(); }, 10s));
 
   auto backend = camera::make_aravis_backend(fake_camera_settings());
   auto open = open_camera(*backend);
@@ -91,7 +91,7 @@ TEST_CASE("camera: aravis closes a GigE camera that died at once, and its backen
   auto fake = std::make_unique<testing::ChildProcess>(
       std::vector<std::string>{kFakeCamera, "-i", "127.0.0.1"}, testing::ChildProcess::Output::discard);
   REQUIRE(fake->started());
-  REQUIRE(test::wait_for([] { return gvcp_answers(); }, 10s));
+  REQUIRE(testing::wait_for([] { return gvcp_answers(); }, 10s));
 
   // GLib starts some threads of its own on first use and keeps them for the process: one camera
   // opened and closed first, so that only what the backend under test starts is counted.
@@ -100,7 +100,7 @@ TEST_CASE("camera: aravis closes a GigE camera that died at once, and its backen
     auto open = open_camera(*warm_up);
     REQUIRE(grab_frames(*open, 2) == 2);
   }
-  const auto threads_before = test::thread_count();
+  const auto threads_before = testing::thread_count();
 
   auto backend = camera::make_aravis_backend(fake_camera_settings());
   auto open = open_camera(*backend);
@@ -110,7 +110,8 @@ TEST_CASE("camera: aravis closes a GigE camera that died at once, and its backen
   // loopback would be refused at once); Aravis' heartbeat notices and the grab path says so.
   fake->signal(SIGSTOP);
   Frame frame;
-  REQUIRE(test::wait_for([&] { return open->grab(100ms, frame).kind == camera::GrabResult::Kind::lost; }, 20s));
+  REQUIRE(testing::wait_for([&] { return open->grab(100ms, frame).kind == camera::GrabResult::Kind::lost; },
+                            20s));
 
   // Closing it does not wait for the GVCP retries of its release: the driver can look again at once.
   auto start = std::chrono::steady_clock::now();
@@ -121,9 +122,9 @@ TEST_CASE("camera: aravis closes a GigE camera that died at once, and its backen
   start = std::chrono::steady_clock::now();
   backend.reset();
   const auto release_took = std::chrono::steady_clock::now() - start;
-  CHECK(test::thread_count_settles_at(threads_before, 200ms));
+  CHECK(testing::thread_count_settles_at(threads_before, 200ms));
   INFO("the release took " << std::chrono::duration_cast<std::chrono::milliseconds>(release_took).count()
                            << " ms");
-  INFO("threads before " << threads_before << ", after " << test::thread_count());
-  CHECK(test::thread_count() == threads_before);
+  INFO("threads before " << threads_before << ", after " << testing::thread_count());
+  CHECK(testing::thread_count() == threads_before);
 }

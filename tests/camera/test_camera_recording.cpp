@@ -8,8 +8,8 @@
 #include <map>
 
 #include "camera/frame_log.hpp"
-#include "camera/wait_for.hpp"
 #include "support/temp_dir.hpp"
+#include "support/wait_for.hpp"
 #include "ugvwatch/camera/camera_recorder.hpp"
 #include "ugvwatch/camera/camera_replay.hpp"
 #include "ugvwatch/camera/simulated_camera.hpp"
@@ -55,7 +55,7 @@ TEST_CASE("camera: recorded simulated frames replay identically", "[camera][reco
   auto writer = replay::RecordingWriter::create(recording, manifest(), options);
   REQUIRE(writer.ok());
 
-  test::FrameLog log;
+  testing::FrameLog log;
   std::vector<Frame> delivered;
   {
     camera::CameraRecorder recorder(writer.value(), kStride * kHeight, 8);
@@ -68,7 +68,7 @@ TEST_CASE("camera: recorded simulated frames replay identically", "[camera][reco
     camera::SimulatedCamera sim(
         250.0, [](std::int64_t, Frame& frame) { render_pattern(frame); }, callbacks);
     sim.start();
-    REQUIRE(test::wait_for([&] { return log.frame_count() >= 60; }, 20s));
+    REQUIRE(testing::wait_for([&] { return log.frame_count() >= 60; }, 20s));
     sim.stop();
     recorder.stop();
     delivered = log.frames();

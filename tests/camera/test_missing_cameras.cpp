@@ -3,7 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "camera/frame_log.hpp"
-#include "camera/wait_for.hpp"
+#include "support/wait_for.hpp"
 #include "ugvwatch/camera/camera.hpp"
 
 using namespace ugvwatch;
@@ -27,12 +27,12 @@ camera::CameraTiming fast_retries() {
 
 // Starts the camera, waits for several failed opens, and returns the reason of the last "down".
 std::string reason_while_missing(const camera::CameraOptions& settings) {
-  test::FrameLog log;
+  testing::FrameLog log;
   auto made = camera::make_camera(settings, log.callbacks(), fast_retries());
   REQUIRE(made.ok());
   REQUIRE(*made);
   (*made)->start();
-  REQUIRE(test::wait_for([&] { return (*made)->counters().open_failures >= 3; }, 30s));
+  REQUIRE(testing::wait_for([&] { return (*made)->counters().open_failures >= 3; }, 30s));
   CHECK((*made)->state() == SensorState::down);
   CHECK(log.frame_count() == 0);
   const std::string reason = log.last_reason();

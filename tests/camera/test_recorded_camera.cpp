@@ -9,8 +9,8 @@
 #include <filesystem>
 
 #include "camera/frame_log.hpp"
-#include "camera/wait_for.hpp"
 #include "support/temp_dir.hpp"
+#include "support/wait_for.hpp"
 #include "ugvwatch/camera/recorded_camera.hpp"
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/replay/recording_writer.hpp"
@@ -63,12 +63,12 @@ TEST_CASE("recorded camera: frames paced by their recorded arrival, stamped now,
           "[camera][recording]") {
   const testing::TempDir dir;
   write_recording(dir / "rec");
-  test::FrameLog log;
+  testing::FrameLog log;
   const auto started = realtime_ns();
   auto camera = camera::make_recorded_camera(dir / "rec", 1.0, 500ms, log.callbacks());
   camera->start();
   // A pass and a half.
-  REQUIRE(test::wait_for([&] { return log.frame_count() >= kSeqs.size() + 4; }, 10s));
+  REQUIRE(testing::wait_for([&] { return log.frame_count() >= kSeqs.size() + 4; }, 10s));
   camera->stop();
   const auto frames = log.frames();
   const auto counters = camera->counters();
@@ -106,19 +106,19 @@ TEST_CASE("recorded camera: frames paced by their recorded arrival, stamped now,
 TEST_CASE("recorded camera: a recording that is not there is a camera that is down, until it is there",
           "[camera][recording][fault]") {
   const testing::TempDir dir;
-  test::FrameLog log;
+  testing::FrameLog log;
   camera::CameraTiming timing;
   timing.backoff_min = 20ms;
   timing.backoff_max = 100ms;
   auto camera = camera::make_recorded_camera(dir / "rec", 1.0, 500ms, log.callbacks(), timing);
   camera->start();
   // "Down" comes at once ("opening the camera"); the first failed open says why.
-  REQUIRE(test::wait_for([&] { return camera->counters().open_failures >= 1; }, 5s));
+  REQUIRE(testing::wait_for([&] { return camera->counters().open_failures >= 1; }, 5s));
   CHECK(log.last_state() == SensorState::down);
   CHECK_THAT(log.last_reason(), Catch::Contains("replay") && Catch::Contains((dir / "rec").string()));
   CHECK(log.frame_count() == 0);
   write_recording(dir / "rec");
-  REQUIRE(test::wait_for([&] { return log.frame_count() >= 2; }, 10s));
+  REQUIRE(testing::wait_for([&] { return log.frame_count() >= 2; }, 10s));
   CHECK(camera->state() == SensorState::ok);
   CHECK(camera->counters().open_failures >= 1);
   camera->stop();

@@ -1,7 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include "camera/frame_log.hpp"
-#include "camera/wait_for.hpp"
+#include "support/wait_for.hpp"
 #include "ugvwatch/camera/simulated_camera.hpp"
 
 using namespace ugvwatch;
@@ -9,7 +9,7 @@ using namespace std::chrono_literals;
 
 TEST_CASE("camera: the simulated camera renders numbered, stamped frames on its own thread",
           "[camera][sim]") {
-  test::FrameLog log;
+  testing::FrameLog log;
   std::vector<std::int64_t> exposures;  // written on the camera thread only, read after stop()
   camera::SimulatedCamera sim(
       200.0,
@@ -23,7 +23,7 @@ TEST_CASE("camera: the simulated camera renders numbered, stamped frames on its 
       log.callbacks());
   CHECK(sim.state() == SensorState::down);
   sim.start();
-  REQUIRE(test::wait_for([&] { return log.frame_count() >= 20; }, 10s));
+  REQUIRE(testing::wait_for([&] { return log.frame_count() >= 20; }, 10s));
   CHECK(sim.state() == SensorState::ok);
   sim.stop();
   CHECK(sim.state() == SensorState::down);

@@ -5,13 +5,13 @@
 #include <thread>
 
 #include "camera/frame_log.hpp"
-#include "camera/wait_for.hpp"
+#include "support/wait_for.hpp"
 #include "threaded_camera.hpp"
 
 using namespace ugvwatch;
 using namespace ugvwatch::camera;
 using namespace std::chrono_literals;
-using test::wait_for;
+using testing::wait_for;
 
 namespace {
 
@@ -93,7 +93,7 @@ void with(Script& s, F&& f) {
 
 TEST_CASE("camera: an absent camera is down and retried until it appears", "[camera][driver]") {
   Script script;
-  test::FrameLog log;
+  testing::FrameLog log;
   ThreadedCamera camera(std::make_unique<ScriptedBackend>(script), log.callbacks(), 100ms, fast_timing());
   camera.start();
   REQUIRE(wait_for([&] { return camera.counters().open_failures >= 3; }, 10s));
@@ -113,7 +113,7 @@ TEST_CASE("camera: an absent camera is down and retried until it appears", "[cam
 TEST_CASE("camera: a camera that vanishes is down, reopened, and its seq goes on", "[camera][driver]") {
   Script script;
   script.present = true;
-  test::FrameLog log;
+  testing::FrameLog log;
   ThreadedCamera camera(std::make_unique<ScriptedBackend>(script), log.callbacks(), 100ms, fast_timing());
   camera.start();
   REQUIRE(wait_for([&] { return log.frame_count() >= 5; }, 10s));
@@ -136,7 +136,7 @@ TEST_CASE("camera: a camera that vanishes is down, reopened, and its seq goes on
 TEST_CASE("camera: a silent camera is stale, then down and reopened", "[camera][driver]") {
   Script script;
   script.present = true;
-  test::FrameLog log;
+  testing::FrameLog log;
   ThreadedCamera camera(std::make_unique<ScriptedBackend>(script), log.callbacks(), 100ms, fast_timing());
   camera.start();
   REQUIRE(wait_for([&] { return log.frame_count() >= 3; }, 10s));
@@ -167,7 +167,7 @@ TEST_CASE("camera: a silent camera is stale, then down and reopened", "[camera][
 TEST_CASE("camera: frames the device lost leave a gap in seq and are counted", "[camera][driver]") {
   Script script;
   script.present = true;
-  test::FrameLog log;
+  testing::FrameLog log;
   ThreadedCamera camera(std::make_unique<ScriptedBackend>(script), log.callbacks(), 100ms, fast_timing());
   camera.start();
   REQUIRE(wait_for([&] { return log.frame_count() >= 3; }, 10s));

@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include "camera/frame_log.hpp"
-#include "camera/wait_for.hpp"
+#include "support/wait_for.hpp"
 #include "ugvwatch/camera/camera.hpp"
 
 using namespace ugvwatch;
@@ -31,7 +31,7 @@ TEST_CASE("camera: v4l2 streams from a capture device when there is one", "[came
   if (device.empty() && ::geteuid() == 0) {
     // The vivid module emulates capture devices; in a container it usually cannot be loaded.
     if (std::system("modprobe vivid >/dev/null 2>&1") == 0) {
-      test::wait_for([&] { return !(device = first_video_device()).empty(); }, 5s);
+      testing::wait_for([&] { return !(device = first_video_device()).empty(); }, 5s);
     }
   }
   if (device.empty()) {
@@ -44,11 +44,11 @@ TEST_CASE("camera: v4l2 streams from a capture device when there is one", "[came
   settings.width = 640;
   settings.height = 480;
   settings.fps = 30.0;
-  test::FrameLog log;
+  testing::FrameLog log;
   auto made = camera::make_camera(settings, log.callbacks());
   REQUIRE(made.ok());
   (*made)->start();
-  const bool streamed = test::wait_for([&] { return log.frame_count() >= 10; }, 20s);
+  const bool streamed = testing::wait_for([&] { return log.frame_count() >= 10; }, 20s);
   (*made)->stop();
   INFO("last state reason: " << log.last_reason());
   REQUIRE(streamed);

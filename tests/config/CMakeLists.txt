@@ -1,11 +1,11 @@
-ugvwatch_test(config_test
+ugvwatch_test(test_config
   SOURCES
-    address_test.cpp
-    changes_test.cpp
-    defaults_test.cpp
-    errors_test.cpp
-    mqtt_settings_test.cpp
-    overrides_test.cpp
-    to_toml_test.cpp
+    test_address.cpp
+    test_changes.cpp
+    test_defaults.cpp
+    test_errors.cpp
+    test_mqtt_settings.cpp
+    test_overrides.cpp
+    test_to_toml.cpp
   LIBS ugvwatch_config
   SEQUENTIAL)

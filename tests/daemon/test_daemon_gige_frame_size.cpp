@@ -9,10 +9,10 @@
 #include <cstdlib>
 
 #include "aravis/gvcp_probe.hpp"
-#include "camera/wait_for.hpp"
 #include "camera_scene.hpp"
 #include "daemon_rig.hpp"
 #include "support/child_process.hpp"
+#include "support/wait_for.hpp"
 
 using namespace ugvwatch;
 using namespace std::chrono_literals;
@@ -49,7 +49,7 @@ void sort_into(std::vector<output::AlarmMessage> messages, std::vector<output::D
 Run run_daemon(const std::vector<std::string>& sets) {
   testing::ChildProcess fake({kFakeCamera, "-i", "127.0.0.1"}, testing::ChildProcess::Output::discard);
   REQUIRE(fake.started());
-  REQUIRE(test::wait_for([] { return gvcp_answers(); }, 10s));
+  REQUIRE(testing::wait_for([] { return gvcp_answers(); }, 10s));
   sim::SimulatedSensor sensor(
       {}, std::make_unique<sim::SceneScanSource>(testing::kCameraScene, testing::kCameraSceneSeed,
                                                  testing::kCameraSceneStartNs));

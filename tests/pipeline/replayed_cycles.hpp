@@ -10,7 +10,7 @@
 #include "ugvwatch/laser/model_io.hpp"
 #include "ugvwatch/pipeline/pipeline.hpp"
 
-namespace ugvwatch::test {
+namespace ugvwatch::testing {
 
 inline std::vector<pipeline::CycleResult> replayed_cycles(pipeline::PipelineOptions options,
                                                           sim::ScenarioKind scene_kind, std::uint64_t seed,
@@ -33,4 +33,4 @@ inline std::vector<pipeline::CycleResult> replayed_cycles(pipeline::PipelineOpti
   return sink.cycles;
 }
 
-}  // namespace ugvwatch::test
+}  // namespace ugvwatch::testing

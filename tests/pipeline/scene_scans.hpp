@@ -7,7 +7,7 @@
 #include "ugvwatch/scan.hpp"
 #include "ugvwatch/sim/scene_simulator.hpp"
 
-namespace ugvwatch::test {
+namespace ugvwatch::testing {
 
 inline constexpr std::int64_t kScanPeriodNs = 25'000'000;
 
@@ -20,4 +20,4 @@ inline Scan scene_scan(sim::SceneSimulator& scene, std::uint64_t k) {
   return s;
 }
 
-}  // namespace ugvwatch::test
+}  // namespace ugvwatch::testing

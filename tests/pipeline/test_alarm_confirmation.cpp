@@ -79,7 +79,7 @@ TEST_CASE("pipeline: a confirmed alarm comes k - 1 scans after the first human, 
     pipeline::PipelineOptions options;
     options.alarm_confirmation = confirm;
     options.zone = pipeline::AlarmZone{-30.0, 30.0, -30.0, 30.0};  // the whole gym
-    return test::replayed_cycles(options, sim::ScenarioKind::gym_static, 5, 40);
+    return testing::replayed_cycles(options, sim::ScenarioKind::gym_static, 5, 40);
   };
   const auto plain = run({});
   const auto confirmed = run({.hits = 3, .scans = 3, .radius_m = 0.5});

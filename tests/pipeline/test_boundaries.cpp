@@ -59,7 +59,7 @@ TEST_CASE("pipeline: a camera stage or a sink that throws costs that cycle's vis
     }
     p.set_camera_live(false);
   });
-  for (std::uint64_t k = 0; k < kScans; ++k) p.offer_scan(test::scene_scan(scene, k));
+  for (std::uint64_t k = 0; k < kScans; ++k) p.offer_scan(testing::scene_scan(scene, k));
   frames.join();
   p.end_of_input();
   p.wait_until_idle();

@@ -72,7 +72,7 @@ TEST_CASE(
     pipeline::PipelineOptions options;
     options.laser_threshold = threshold;
     options.laser_hysteresis = hysteresis;
-    return test::replayed_cycles(options, sim::ScenarioKind::gym_moving, 3, 80);
+    return testing::replayed_cycles(options, sim::ScenarioKind::gym_moving, 3, 80);
   };
   const pipeline::HysteresisOptions keep{.keep_threshold = 0.3, .radius_m = 0.5, .seconds = 0.1};
   const auto plain = run(0.8, {});

@@ -33,7 +33,7 @@ TEST_CASE("pipeline: an update given while scans flow applies between two cycles
   constexpr std::uint64_t kScans = 120;
   std::size_t applied_at = 0;
   for (std::uint64_t k = 0; k < kScans; ++k) {
-    p.offer_scan(test::scene_scan(scene, k));
+    p.offer_scan(testing::scene_scan(scene, k));
     if (k == kScans / 2) {
       // Given once cycles are under way, so that there is a before and an after.
       for (int i = 0; i < 5000 && sink.count() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -89,7 +89,7 @@ TEST_CASE("pipeline: two updates given before the thread takes them merge, the l
   CHECK(p.update_pending());
   p.start();
   sim::SceneSimulator scene(sim::ScenarioKind::gym_static, 5);
-  p.offer_scan(test::scene_scan(scene, 0));
+  p.offer_scan(testing::scene_scan(scene, 0));
   p.end_of_input();
   p.wait_until_idle();
   p.stop();
@@ -113,7 +113,7 @@ TEST_CASE("pipeline: the alarm is a human inside the zone, its edges included", 
   // The scene's person stands about (5.5, 8): the zone's edge at y = 8 cuts through the places its
   // cluster is seen at, scan by scan.
   options.zone = pipeline::AlarmZone{0.0, 30.0, 0.0, 8.0};
-  const auto cycles = test::replayed_cycles(options, sim::ScenarioKind::gym_static, 5, 40);
+  const auto cycles = testing::replayed_cycles(options, sim::ScenarioKind::gym_static, 5, 40);
   std::size_t alarms = 0, humans_outside = 0;
   for (const auto& cycle : cycles) {
     bool expected = false;

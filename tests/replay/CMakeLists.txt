@@ -1,11 +1,11 @@
-ugvwatch_test(ugvwatch_replay_tests
+ugvwatch_test(test_replay
   SOURCES
     replay_test_support.cpp
-    recording_layout_test.cpp
-    recording_roundtrip_test.cpp
-    recording_damage_test.cpp
-    recording_open_errors_test.cpp
-    recording_writer_faults_test.cpp
-    merged_events_test.cpp
-    replay_clock_test.cpp
+    test_recording_layout.cpp
+    test_recording_roundtrip.cpp
+    test_recording_damage.cpp
+    test_recording_open_errors.cpp
+    test_recording_writer_faults.cpp
+    test_merged_events.cpp
+    test_replay_clock.cpp
   LIBS ugvwatch_replay fmt::fmt)

@@ -1,6 +1,6 @@
 // The sender over real sockets, on loopback only: every destination is 127.0.0.1, ::1, the
 // loopback broadcast 127.255.255.255 or a multicast group sent out on lo.
-#include "ugvwatch/output/udp_sender.hpp"
+#include <resolv.h>
 
 #include <atomic>
 #include <catch2/catch.hpp>
@@ -8,19 +8,18 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include <resolv.h>
-
-#include "common/thread_count.hpp"
 #include "output/loopback_socket.hpp"
 #include "output/message_fixtures.hpp"
+#include "support/thread_count.hpp"
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/output/alarm_publisher.hpp"
 #include "ugvwatch/output/datagram_receiver.hpp"
+#include "ugvwatch/output/udp_sender.hpp"
 
 using namespace ugvwatch;
 using namespace ugvwatch::output;
 using namespace std::chrono_literals;
-using testing::LoopbackSocket;
+using output::testing::LoopbackSocket;
 
 namespace {
 
@@ -82,12 +81,13 @@ TEST_CASE("output: a closed destination is counted and the others still receive"
   LoopbackSocket second("::1");
   REQUIRE(first.ok());
   const bool ipv6 = second.ok();
-  const auto closed = testing::closed_port("127.0.0.1");
+  const auto closed = output::testing::closed_port("127.0.0.1");
   UdpSenderOptions options;
   options.destinations.push_back(destination("127.0.0.1:" + std::to_string(closed)));
   options.destinations.push_back(destination("127.0.0.1:" + std::to_string(first.port())));
   if (ipv6) {
-    options.destinations.push_back(destination("[::1]:" + std::to_string(testing::closed_port("::1"))));
+    options.destinations.push_back(
+        destination("[::1]:" + std::to_string(output::testing::closed_port("::1"))));
     options.destinations.push_back(destination("[::1]:" + std::to_string(second.port())));
   }
   auto sender = open_sender(options);
@@ -255,7 +255,7 @@ TEST_CASE("output: closing the sender waits for a lookup under way, which a sile
     lookup->finished = true;
     return resolution;
   };
-  const auto threads_before = test::thread_count();
+  const auto threads_before = ugvwatch::testing::thread_count();
   auto sender = open_sender(options);
   const auto deadline = monotonic_ns() + 2'000'000'000;
   while (!lookup->started && monotonic_ns() < deadline) {
@@ -267,7 +267,7 @@ TEST_CASE("output: closing the sender waits for a lookup under way, which a sile
   sender.reset();
   const auto took = std::chrono::steady_clock::now() - start;
   CHECK(took < 2500ms);  // 1 s against the one silent server, not resolv.conf's 5 s twice
-  CHECK(test::thread_count_settles_at(threads_before, 200ms));
+  CHECK(ugvwatch::testing::thread_count_settles_at(threads_before, 200ms));
   REQUIRE(lookup->finished);  // the destructor waited for it
   CHECK_THAT(lookup->error, Catch::StartsWith("cannot resolve alarm-base.invalid"));
 }
@@ -290,8 +290,8 @@ TEST_CASE("output: detections and heartbeats share one sequence counter", "[outp
   std::int64_t now = 1765700000000000000;
   AlarmPublisher publisher("ugv7", open_sender(to({"127.0.0.1:" + std::to_string(receiver.port())})),
                            [&] { return now += 1000; });
-  auto detection = testing::contract_detection();
-  auto heartbeat = testing::contract_heartbeat();
+  auto detection = output::testing::contract_detection();
+  auto heartbeat = output::testing::contract_heartbeat();
   REQUIRE(publisher.publish(detection).ok());
   REQUIRE(publisher.publish(heartbeat).ok());
   // A message that cannot be encoded is not sent and takes no number.

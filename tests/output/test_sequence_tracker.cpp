@@ -1,7 +1,7 @@
 // The sequence tracker on crafted streams: in order, gaps, late and duplicate datagrams, restarts.
-#include "ugvwatch/output/sequence_tracker.hpp"
-
 #include <catch2/catch.hpp>
+
+#include "ugvwatch/output/sequence_tracker.hpp"
 
 using namespace ugvwatch::output;
 using Kind = SequenceEvent::Kind;

@@ -1,7 +1,6 @@
-#include "ugvwatch/config/overrides.hpp"
-
 #include "test_support.hpp"
 #include "ugvwatch/config/load.hpp"
+#include "ugvwatch/config/overrides.hpp"
 
 using namespace ugvwatch::config;
 using ugvwatch::config::testing::line_of;

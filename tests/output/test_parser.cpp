@@ -273,11 +273,16 @@ TEST_CASE("output: the datagram's text in a refusal is escaped, as everything un
   h["laser"] = "\x1b[2Jok";
   CHECK(rejection(h) == "laser: \"\\x1b[2Jok\" is not one of ok, stale, down, off");
   h = contract_heartbeat_json();
-  h["type"] = "\xc2\x9b" "31m";  // a C1 control, well-formed UTF-8 that a terminal still obeys
-  CHECK(rejection(h) == "type: \"\\xc2\\x9b" "31m\" is neither \"detection\" nor \"heartbeat\"");
+  h["type"] =
+      "\xc2\x9b"
+      "31m";  // a C1 control, well-formed UTF-8 that a terminal still obeys
+  CHECK(rejection(h) ==
+        "type: \"\\xc2\\x9b"
+        "31m\" is neither \"detection\" nor \"heartbeat\"");
   h = contract_heartbeat_json();
   h["type"] = std::string(100, 'x');
-  CHECK(rejection(h) == "type: \"" + std::string(40, 'x') + "\u2026(60 more)\" is neither \"detection\" nor \"heartbeat\"");
+  CHECK(rejection(h) ==
+        "type: \"" + std::string(40, 'x') + "\u2026(60 more)\" is neither \"detection\" nor \"heartbeat\"");
   // A token nlohmann quotes from the datagram when the JSON is not: no raw byte of it either.
   const auto refused = parse_datagram("{\"v\":\x82}").error().to_string();
   CHECK(refused.find("\\x82") != std::string::npos);

@@ -4,16 +4,16 @@
 #include <ctime>
 #include <sstream>
 
-#include "support/child_process.hpp"
 #include "output/loopback_socket.hpp"
 #include "output/message_fixtures.hpp"
+#include "support/child_process.hpp"
 #include "ugvwatch/output/datagram_encoder.hpp"
 
 using namespace ugvwatch;
 using namespace ugvwatch::output;
 using namespace std::chrono_literals;
-using ugvwatch::testing::ChildProcess;
 using output::testing::LoopbackSocket;
+using ugvwatch::testing::ChildProcess;
 
 namespace {
 

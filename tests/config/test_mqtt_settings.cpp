@@ -15,7 +15,8 @@ TEST_CASE("config: [mqtt] is off by default, with the contract's QoS", "[config]
   CHECK(c.mqtt.url.empty());
   CHECK(c.mqtt.qos_detection == 1);
   CHECK(c.mqtt.qos_heartbeat == 0);
-  const auto parsed = parse_config("[mqtt]\nurl = \"mqtts://[::1]:8883\"\nca_file = \"/etc/ca.pem\"\n", "u.toml");
+  const auto parsed =
+      parse_config("[mqtt]\nurl = \"mqtts://[::1]:8883\"\nca_file = \"/etc/ca.pem\"\n", "u.toml");
   REQUIRE(parsed.ok());
   CHECK(parsed.value().mqtt.url == "mqtts://[::1]:8883");
 }

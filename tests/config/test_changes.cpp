@@ -1,6 +1,5 @@
-#include "ugvwatch/config/changes.hpp"
-
 #include "test_support.hpp"
+#include "ugvwatch/config/changes.hpp"
 #include "ugvwatch/config/load.hpp"
 
 using namespace ugvwatch::config;

@@ -5,7 +5,7 @@
 #include <chrono>
 #include <thread>
 
-namespace ugvwatch::test {
+namespace ugvwatch::testing {
 
 template <typename Predicate>
 bool wait_for(Predicate&& done, std::chrono::milliseconds limit) {
@@ -17,4 +17,4 @@ bool wait_for(Predicate&& done, std::chrono::milliseconds limit) {
   return true;
 }
 
-}  // namespace ugvwatch::test
+}  // namespace ugvwatch::testing

@@ -1,10 +1,9 @@
-#include "ugvwatch/replay/replay_clock.hpp"
-
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
 
 #include "ugvwatch/common/clock.hpp"
+#include "ugvwatch/replay/replay_clock.hpp"
 
 using ugvwatch::replay::ReplayClock;
 

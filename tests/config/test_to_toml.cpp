@@ -1,7 +1,6 @@
-#include "ugvwatch/config/to_toml.hpp"
-
 #include "test_support.hpp"
 #include "ugvwatch/config/load.hpp"
+#include "ugvwatch/config/to_toml.hpp"
 
 using namespace ugvwatch::config;
 

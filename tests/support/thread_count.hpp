@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <thread>
 
-namespace ugvwatch::test {
+namespace ugvwatch::testing {
 
 inline std::size_t thread_count() {
   // ThreadSanitizer starts a background thread of its own at the process's first pthread_create:
@@ -31,4 +31,4 @@ inline bool thread_count_settles_at(std::size_t expected, std::chrono::milliseco
   return true;
 }
 
-}  // namespace ugvwatch::test
+}  // namespace ugvwatch::testing

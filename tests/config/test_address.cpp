@@ -1,6 +1,5 @@
-#include "ugvwatch/config/address.hpp"
-
 #include "test_support.hpp"
+#include "ugvwatch/config/address.hpp"
 
 using namespace ugvwatch::config;
 
@@ -40,7 +39,8 @@ TEST_CASE("config: laser address errors say what is wrong", "[config]") {
   CHECK(message("tcp://0.0.0.0:10940") ==
         "\"tcp://0.0.0.0:10940\": the unspecified address 0.0.0.0 cannot be connected to");
   CHECK(message("") ==
-        "\"\" does not start with \"tcp://\" or \"serial://\" (expected tcp://HOST:PORT or serial:///dev/DEVICE)");
+        "\"\" does not start with \"tcp://\" or \"serial://\" (expected tcp://HOST:PORT or "
+        "serial:///dev/DEVICE)");
 }
 
 TEST_CASE("config: laser address: a serial device, kept as written", "[config]") {
