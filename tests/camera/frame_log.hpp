@@ -3,6 +3,7 @@
 
 #include <mutex>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -47,6 +48,14 @@ class FrameLog {
     std::lock_guard lock(mutex_);
     for (std::size_t i = from; i < states_.size(); ++i)
       if (states_[i].first == state) return true;
+    return false;
+  }
+  // Whether `state` was reported with a reason that contains `text`, at any time: later reports
+  // (a retry that failed again) do not hide it.
+  bool reported_with_reason(SensorState state, std::string_view text) {
+    std::lock_guard lock(mutex_);
+    for (const auto& [s, reason] : states_)
+      if (s == state && reason.find(text) != std::string::npos) return true;
     return false;
   }
   std::size_t report_count() {

@@ -11,8 +11,8 @@
 #include "camera/frame_log.hpp"
 #include "support/temp_dir.hpp"
 #include "support/wait_for.hpp"
-#include "ugvwatch/camera/recorded_camera.hpp"
 #include "ugvwatch/common/clock.hpp"
+#include "ugvwatch/replay/recorded_camera.hpp"
 #include "ugvwatch/replay/recording_writer.hpp"
 
 using namespace ugvwatch;
@@ -65,7 +65,7 @@ TEST_CASE("recorded camera: frames paced by their recorded arrival, stamped now,
   write_recording(dir / "rec");
   testing::FrameLog log;
   const auto started = realtime_ns();
-  auto camera = camera::make_recorded_camera(dir / "rec", 1.0, 500ms, log.callbacks());
+  auto camera = replay::make_recorded_camera(dir / "rec", 1.0, 500ms, log.callbacks());
   camera->start();
   // A pass and a half.
   REQUIRE(testing::wait_for([&] { return log.frame_count() >= kSeqs.size() + 4; }, 10s));
@@ -85,13 +85,16 @@ TEST_CASE("recorded camera: frames paced by their recorded arrival, stamped now,
     CHECK(f.host_ns == f.received_ns - kExposureToArrival);
     if (i > 0) CHECK(f.seq > frames[i - 1].seq);  // the driver's count goes on across passes
   }
-  // Never before its time: as long after the first frame as in the recording, at least.
+  // Never before its time: each frame is due as long after the pass began (after `started`) as
+  // after the first frame in the recording; a frame delivered late does not move the others.
+  // (Measured from `started`, not from the frame before: that one may have been late itself.)
   for (std::size_t i = 1; i < kSeqs.size(); ++i) {
     const auto recorded = static_cast<std::int64_t>(kSeqs[i] - kSeqs[0]) * kInterval;
-    CHECK(frames[i].received_ns - frames[0].received_ns >= recorded - 1'000'000);
+    CHECK(frames[i].received_ns - started >= recorded - 1'000'000);
   }
-  // The second pass starts one frame interval after the first pass's last frame.
-  CHECK(frames[kSeqs.size()].received_ns - frames[kSeqs.size() - 1].received_ns >= kInterval - 1'000'000);
+  // The second pass starts one frame interval after the first pass's last frame was due.
+  const auto first_pass = static_cast<std::int64_t>(kSeqs.back() - kSeqs[0]) * kInterval;
+  CHECK(frames[kSeqs.size()].received_ns - started >= first_pass + kInterval - 1'000'000);
   // The missing recorded frame is a frame lost, once per pass.
   CHECK(counters.dropped_frames >= 1);
   CHECK(frames[5].seq == frames[4].seq + 2);
@@ -110,7 +113,7 @@ TEST_CASE("recorded camera: a recording that is not there is a camera that is do
   camera::CameraTiming timing;
   timing.backoff_min = 20ms;
   timing.backoff_max = 100ms;
-  auto camera = camera::make_recorded_camera(dir / "rec", 1.0, 500ms, log.callbacks(), timing);
+  auto camera = replay::make_recorded_camera(dir / "rec", 1.0, 500ms, log.callbacks(), timing);
   camera->start();
   // "Down" comes at once ("opening the camera"); the first failed open says why.
   REQUIRE(testing::wait_for([&] { return camera->counters().open_failures >= 1; }, 5s));

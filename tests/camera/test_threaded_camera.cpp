@@ -119,7 +119,8 @@ TEST_CASE("camera: a camera that vanishes is down, reopened, and its seq goes on
   REQUIRE(wait_for([&] { return log.frame_count() >= 5; }, 10s));
   with(script, [&] { script.vanish = true; });
   REQUIRE(wait_for([&] { return camera.state() == SensorState::down; }, 10s));
-  CHECK_THAT(log.last_reason(), Catch::Contains("unplugged"));
+  // Its first reason; the reopen that follows at once may already have failed with its own.
+  CHECK(log.reported_with_reason(SensorState::down, "unplugged"));
   // Absent for a few attempts, then back.
   REQUIRE(wait_for([&] { return camera.counters().open_failures >= 2; }, 10s));
   const auto before = log.frame_count();
