@@ -16,7 +16,7 @@
 
 #include "fuzz_targets.hpp"
 #include "record_framing.hpp"
-#include "ugvwatch/camera/camera_replay.hpp"
+#include "ugvwatch/replay/camera_replay.hpp"
 #include "ugvwatch/replay/laser_replay.hpp"
 #include "ugvwatch/replay/manifest.hpp"
 #include "ugvwatch/replay/recording_reader.hpp"
@@ -136,7 +136,7 @@ void replay_laser(const fs::path& dir) {
 }
 
 void replay_camera(const fs::path& dir) {
-  auto replay = camera::CameraReplay::open(dir);
+  auto replay = replay::CameraReplay::open(dir);
   require(replay.ok(), "a recording that opened once opens again for camera replay");
   std::uint64_t frames = 0;
   while (const Frame* frame = replay->next_frame()) {

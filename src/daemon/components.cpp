@@ -2,11 +2,10 @@
 
 #include <filesystem>
 
-#include "vision_stage.hpp"
-#include "ugvwatch/camera/recorded_camera.hpp"
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/common/logging.hpp"
 #include "ugvwatch/laser/model_io.hpp"
+#include "ugvwatch/replay/recorded_camera.hpp"
 #include "ugvwatch/vision/frame_size.hpp"
 #include "ugvwatch/vision/svm_model.hpp"
 #include "ugvwatch/wiring/laser_options.hpp"
@@ -14,6 +13,7 @@
 #include "ugvwatch/wiring/mqtt_options.hpp"
 #include "ugvwatch/wiring/sensor_options.hpp"
 #include "ugvwatch/wiring/vision_options.hpp"
+#include "vision_stage.hpp"
 
 namespace ugvwatch::daemon {
 
@@ -93,7 +93,7 @@ Result<RecordingParts> open_recording(const config::Config& config) {
   if (camera_configured) {
     const auto frame_bytes =
         static_cast<std::size_t>(config.camera.width) * static_cast<std::size_t>(config.camera.height);
-    parts.camera = std::make_unique<camera::CameraRecorder>(*parts.writer, frame_bytes);
+    parts.camera = std::make_unique<replay::CameraRecorder>(*parts.writer, frame_bytes);
   }
   return parts;
 }
@@ -262,7 +262,7 @@ Result<std::unique_ptr<camera::Camera>> Components::make_camera(const config::Co
   };
   if (options.camera_factory) return options.camera_factory(std::move(callbacks));
   if (settings.camera.backend == config::CameraBackend::replay) {
-    return camera::make_recorded_camera(settings.replay.directory, settings.replay.speed,
+    return replay::make_recorded_camera(settings.replay.directory, settings.replay.speed,
                                         std::chrono::milliseconds(settings.camera.stale_timeout_ms),
                                         std::move(callbacks));
   }

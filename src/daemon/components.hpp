@@ -15,7 +15,6 @@
 #include "alarm_sink.hpp"
 #include "odometry_input.hpp"
 #include "ugvwatch/camera/camera.hpp"
-#include "ugvwatch/camera/camera_recorder.hpp"
 #include "ugvwatch/common/repeat_limiter.hpp"
 #include "ugvwatch/common/result.hpp"
 #include "ugvwatch/config/config.hpp"
@@ -25,6 +24,7 @@
 #include "ugvwatch/output/alarm_publisher.hpp"
 #include "ugvwatch/output/udp_sender.hpp"
 #include "ugvwatch/pipeline/pipeline.hpp"
+#include "ugvwatch/replay/camera_recorder.hpp"
 #include "ugvwatch/replay/laser_recorder.hpp"
 #include "ugvwatch/replay/recording_writer.hpp"
 
@@ -56,7 +56,7 @@ struct DetectionStages {
 struct RecordingParts {
   std::unique_ptr<replay::RecordingWriter> writer;
   std::unique_ptr<replay::LaserRecorder> laser;
-  std::unique_ptr<camera::CameraRecorder> camera;
+  std::unique_ptr<replay::CameraRecorder> camera;
 };
 // Empty parts when record.directory is "".
 [[nodiscard]] Result<RecordingParts> open_recording(const config::Config& config);

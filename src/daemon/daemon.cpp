@@ -7,10 +7,10 @@
 #include <thread>
 
 #include "components.hpp"
-#include "ugvwatch/camera/camera_replay.hpp"
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/common/logging.hpp"
 #include "ugvwatch/daemon/service_notifier.hpp"
+#include "ugvwatch/replay/camera_replay.hpp"
 #include "ugvwatch/replay/laser_replay.hpp"
 #include "ugvwatch/replay/recording_reader.hpp"
 #include "ugvwatch/wiring/alarm_options.hpp"
@@ -179,28 +179,30 @@ Status Daemon::start_replay(Components& c) {
   const auto speed = options_.replay_speed;
   const auto passes = options_.replay_passes;
   if (c.replay_frames) {
-    auto frames = camera::CameraReplay::open(dir);
+    auto frames = replay::CameraReplay::open(dir);
     if (!frames) return error_message("--replay: " + frames.error().message);
     // The first frame's size is judged before anything runs, so that a replay's heartbeats do
     // not depend on how far its readers got; later frames pass the same gate.
-    if (auto peek = camera::CameraReplay::open(dir)) {
+    if (auto peek = replay::CameraReplay::open(dir)) {
       if (const Frame* first = peek.value().next_frame()) c.admit_frame(*first);
     }
     c.set_camera_driver_state(SensorState::ok, "replaying the recorded frames");
-    c.camera_replay_thread = std::thread(
-        [raw = &c, speed, passes, pass_ns, dir,
-         first = std::make_shared<camera::CameraReplay>(std::move(frames).value())]() mutable {
+    c.camera_replay_thread =
+        std::thread([raw = &c, speed, passes, pass_ns, dir,
+                     first = std::make_shared<replay::CameraReplay>(std::move(frames).value())]() mutable {
           guarded(
               "camera replay",
               [&] {
-                play_passes<camera::CameraReplay, Frame>(
+                play_passes<replay::CameraReplay, Frame>(
                     std::move(first), dir, passes, pass_ns, speed,
                     [raw](const Frame& f) {
                       if (raw->admit_frame(f)) raw->pipeline->offer_frame(f);
                     },
                     raw->replay_stop);
               },
-              [&](const std::string& what) { raw->set_camera_driver_state(SensorState::down, "replay: " + what); });
+              [&](const std::string& what) {
+                raw->set_camera_driver_state(SensorState::down, "replay: " + what);
+              });
           // Frames are over: scans that still wait for one go on without.
           raw->pipeline->set_camera_live(false);
         });

@@ -10,9 +10,9 @@
 #include "camera/frame_log.hpp"
 #include "support/temp_dir.hpp"
 #include "support/wait_for.hpp"
-#include "ugvwatch/camera/camera_recorder.hpp"
-#include "ugvwatch/camera/camera_replay.hpp"
 #include "ugvwatch/camera/simulated_camera.hpp"
+#include "ugvwatch/replay/camera_recorder.hpp"
+#include "ugvwatch/replay/camera_replay.hpp"
 
 using namespace ugvwatch;
 using namespace std::chrono_literals;
@@ -58,7 +58,7 @@ TEST_CASE("camera: recorded simulated frames replay identically", "[camera][reco
   testing::FrameLog log;
   std::vector<Frame> delivered;
   {
-    camera::CameraRecorder recorder(writer.value(), kStride * kHeight, 8);
+    replay::CameraRecorder recorder(writer.value(), kStride * kHeight, 8);
     auto callbacks = log.callbacks();
     auto log_frame = callbacks.on_frame;
     callbacks.on_frame = [&](const Frame& f) {
@@ -80,7 +80,7 @@ TEST_CASE("camera: recorded simulated frames replay identically", "[camera][reco
   }
   REQUIRE(writer->close().ok());
 
-  auto replayed = camera::CameraReplay::open(recording);
+  auto replayed = replay::CameraReplay::open(recording);
   REQUIRE(replayed.ok());
   std::map<std::uint64_t, Frame> by_seq;
   for (const auto& f : delivered) by_seq[f.seq] = f;
@@ -120,7 +120,7 @@ TEST_CASE("camera: replay converts frames stored in other pixel formats to mono8
     REQUIRE(writer->append_frame(y, std::as_bytes(std::span(yuyv))).ok());
     REQUIRE(writer->close().ok());
   }
-  auto replayed = camera::CameraReplay::open(recording);
+  auto replayed = replay::CameraReplay::open(recording);
   REQUIRE(replayed.ok());
   const Frame* first = replayed->next_frame();
   REQUIRE(first != nullptr);
@@ -146,7 +146,7 @@ TEST_CASE("camera: a recording without a camera stream is refused by name", "[ca
     REQUIRE(writer.ok());
     REQUIRE(writer->close().ok());
   }
-  auto replayed = camera::CameraReplay::open(recording);
+  auto replayed = replay::CameraReplay::open(recording);
   REQUIRE_FALSE(replayed.ok());
   CHECK_THAT(replayed.error().message, Catch::Contains("no camera stream"));
 }

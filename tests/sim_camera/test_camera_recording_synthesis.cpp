@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "support/temp_dir.hpp"
-#include "ugvwatch/camera/camera_replay.hpp"
+#include "ugvwatch/replay/camera_replay.hpp"
 #include "ugvwatch/replay/laser_replay.hpp"
 #include "ugvwatch/sim/recording_synthesizer.hpp"
 
@@ -48,7 +48,7 @@ TEST_CASE("sim: a synthesized recording with camera frames replays every frame i
   CHECK(written.value().frames == static_cast<std::uint64_t>((2'000'000'000 + period - 1) / period));
   for (std::size_t i = 1; i < drawn.size(); ++i) CHECK(drawn[i] - drawn[i - 1] == period);
 
-  auto replay = camera::CameraReplay::open(dir.path());
+  auto replay = replay::CameraReplay::open(dir.path());
   REQUIRE(replay);
   std::size_t k = 0;
   while (const Frame* f = replay.value().next_frame()) {
@@ -81,7 +81,7 @@ TEST_CASE("sim: without a render function the recording is laser-only", "[sim][r
   const auto written = sim::synthesize_recording(dir.path(), options);
   REQUIRE(written);
   CHECK(written.value().frames == 0);
-  CHECK_FALSE(camera::CameraReplay::open(dir.path()));
+  CHECK_FALSE(replay::CameraReplay::open(dir.path()));
 }
 
 TEST_CASE("sim: a camera rate that is not positive is refused, naming it", "[sim][replay]") {

@@ -1,11 +1,10 @@
-#include "ugvwatch/camera/camera_recorder.hpp"
+#include "ugvwatch/replay/camera_recorder.hpp"
 
 #include <cstring>
 
-namespace ugvwatch::camera {
+namespace ugvwatch::replay {
 
-CameraRecorder::CameraRecorder(replay::RecordingWriter& writer, std::size_t max_frame_bytes,
-                               std::size_t slots)
+CameraRecorder::CameraRecorder(RecordingWriter& writer, std::size_t max_frame_bytes, std::size_t slots)
     : writer_(
           slots, "camera recorder", [max_frame_bytes](Slot& s) { s.pixels.reserve(max_frame_bytes); },
           [&writer](const Slot& s) { return writer.append_frame(s.header, s.pixels); }) {}
@@ -22,7 +21,7 @@ void CameraRecorder::on_frame(const Frame& frame) {
   slot->header.received_ns = frame.received_ns;
   slot->header.width = static_cast<std::uint32_t>(frame.width);
   slot->header.height = static_cast<std::uint32_t>(frame.height);
-  slot->header.format = replay::PixelFormat::mono8;
+  slot->header.format = PixelFormat::mono8;
   slot->header.stride = static_cast<std::uint32_t>(frame.stride);
   slot->pixels.resize(frame.pixels.size());
   if (!frame.pixels.empty()) std::memcpy(slot->pixels.data(), frame.pixels.data(), frame.pixels.size());
@@ -42,4 +41,4 @@ std::string CameraRecorder::last_error() const {
   return writer_.last_error();
 }
 
-}  // namespace ugvwatch::camera
+}  // namespace ugvwatch::replay

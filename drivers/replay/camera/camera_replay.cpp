@@ -1,33 +1,36 @@
-#include "ugvwatch/camera/camera_replay.hpp"
+#include "ugvwatch/replay/camera_replay.hpp"
 
 #include <cstring>
 
 #include "ugvwatch/common/logging.hpp"
 #include "ugvwatch/replay/replay_clock.hpp"
 
-namespace ugvwatch::camera {
+namespace ugvwatch::replay {
 
 namespace {
 
-std::optional<SourceFormat> source_format(replay::PixelFormat format) {
+using camera::SourceFormat;
+using camera::SourceImage;
+
+std::optional<SourceFormat> source_format(PixelFormat format) {
   switch (format) {
-    case replay::PixelFormat::mono8:
+    case PixelFormat::mono8:
       return SourceFormat::mono8;
-    case replay::PixelFormat::mono16:
+    case PixelFormat::mono16:
       return SourceFormat::mono16_le;
-    case replay::PixelFormat::bayer_rggb8:
+    case PixelFormat::bayer_rggb8:
       return SourceFormat::bayer_rggb8;
-    case replay::PixelFormat::bayer_bggr8:
+    case PixelFormat::bayer_bggr8:
       return SourceFormat::bayer_bggr8;
-    case replay::PixelFormat::bayer_gbrg8:
+    case PixelFormat::bayer_gbrg8:
       return SourceFormat::bayer_gbrg8;
-    case replay::PixelFormat::bayer_grbg8:
+    case PixelFormat::bayer_grbg8:
       return SourceFormat::bayer_grbg8;
-    case replay::PixelFormat::rgb24:
+    case PixelFormat::rgb24:
       return SourceFormat::rgb8;
-    case replay::PixelFormat::bgr24:
+    case PixelFormat::bgr24:
       return SourceFormat::bgr8;
-    case replay::PixelFormat::yuyv:
+    case PixelFormat::yuyv:
       return SourceFormat::yuyv;
   }
   return std::nullopt;
@@ -35,25 +38,24 @@ std::optional<SourceFormat> source_format(replay::PixelFormat format) {
 
 }  // namespace
 
-replay::Result<CameraReplay> CameraReplay::open(const std::filesystem::path& dir) {
-  auto reader = replay::RecordingReader::open(dir);
+Result<CameraReplay> CameraReplay::open(const std::filesystem::path& dir) {
+  auto reader = RecordingReader::open(dir);
   if (!reader) return reader.error();
   if (!reader->has_camera()) {
-    return replay::Error{fmt::format("recording {} has no camera stream (camera.rec)", dir.string())};
+    return Error{fmt::format("recording {} has no camera stream (camera.rec)", dir.string())};
   }
   return CameraReplay(std::move(reader.value()));
 }
 
-CameraReplay::CameraReplay(replay::RecordingReader reader) : reader_(std::move(reader)) {}
+CameraReplay::CameraReplay(RecordingReader reader) : reader_(std::move(reader)) {}
 
 const Frame* CameraReplay::next_frame() {
   while (auto record = reader_.next_frame()) {
-    const replay::FrameHeader& h = record->header;
+    const FrameHeader& h = record->header;
     const auto format = source_format(h.format);
-    Status converted;
+    ugvwatch::Status converted;
     if (!format) {
-      converted =
-          error_message(fmt::format("pixel format {} has no mono8 conversion", replay::to_string(h.format)));
+      converted = error_message(fmt::format("pixel format {} has no mono8 conversion", to_string(h.format)));
     } else if (*format == SourceFormat::mono8) {
       // Kept exactly as the camera delivered it, row padding included.
       frame_.width = static_cast<int>(h.width);
@@ -87,7 +89,7 @@ const Frame* CameraReplay::next_frame() {
 
 std::uint64_t CameraReplay::run(double speed, const std::function<void(const Frame&)>& on_frame,
                                 const std::function<bool()>& keep_going) {
-  auto clock = replay::ReplayClock::create(speed);
+  auto clock = ReplayClock::create(speed);
   if (!clock) {
     spdlog::error("camera replay: {}", clock.error().message);
     return 0;
@@ -103,4 +105,4 @@ std::uint64_t CameraReplay::run(double speed, const std::function<void(const Fra
   return delivered;
 }
 
-}  // namespace ugvwatch::camera
+}  // namespace ugvwatch::replay

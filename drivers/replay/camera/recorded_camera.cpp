@@ -1,4 +1,4 @@
-#include "ugvwatch/camera/recorded_camera.hpp"
+#include "ugvwatch/replay/recorded_camera.hpp"
 
 #include <fmt/format.h>
 
@@ -7,12 +7,16 @@
 #include <thread>
 
 #include "ugvwatch/camera/camera_backend.hpp"
-#include "ugvwatch/camera/camera_replay.hpp"
 #include "ugvwatch/common/clock.hpp"
+#include "ugvwatch/replay/camera_replay.hpp"
 
-namespace ugvwatch::camera {
+namespace ugvwatch::replay {
 
 namespace {
+
+using camera::CameraBackend;
+using camera::GrabResult;
+using camera::OpenCamera;
 
 // Frames of one recording, paced; at its end the recording is opened again.
 class RecordedStream final : public OpenCamera {
@@ -64,7 +68,7 @@ class RecordedStream final : public OpenCamera {
   }
 
   // The next frame into pending_; the error says why there is none.
-  Status read_next() {
+  ugvwatch::Status read_next() {
     pending_ = replay_.next_frame();
     if (pending_ != nullptr) {
       if (!last_received_ns_) start_pass(monotonic_ns());
@@ -106,7 +110,7 @@ class RecordingBackend final : public CameraBackend {
  public:
   RecordingBackend(std::filesystem::path dir, double speed) : dir_(std::move(dir)), speed_(speed) {}
   [[nodiscard]] std::string_view name() const override { return "replay"; }
-  Result<std::unique_ptr<OpenCamera>> open(const std::atomic<bool>&) override {
+  ugvwatch::Result<std::unique_ptr<OpenCamera>> open(const std::atomic<bool>&) override {
     auto replay = CameraReplay::open(dir_);
     if (!replay) return error_message("replay: " + replay.error().message);
     return std::unique_ptr<OpenCamera>(
@@ -120,11 +124,12 @@ class RecordingBackend final : public CameraBackend {
 
 }  // namespace
 
-std::unique_ptr<Camera> make_recorded_camera(std::filesystem::path recording, double speed,
-                                             std::chrono::milliseconds stale_after, CameraCallbacks callbacks,
-                                             const CameraTiming& timing) {
-  return make_threaded_camera(std::make_unique<RecordingBackend>(std::move(recording), speed), std::move(callbacks),
-                              stale_after, timing);
+std::unique_ptr<camera::Camera> make_recorded_camera(std::filesystem::path recording, double speed,
+                                                     std::chrono::milliseconds stale_after,
+                                                     camera::CameraCallbacks callbacks,
+                                                     const camera::CameraTiming& timing) {
+  return camera::make_threaded_camera(std::make_unique<RecordingBackend>(std::move(recording), speed),
+                                      std::move(callbacks), stale_after, timing);
 }
 
-}  // namespace ugvwatch::camera
+}  // namespace ugvwatch::replay

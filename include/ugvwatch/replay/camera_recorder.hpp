@@ -15,7 +15,7 @@
 #include "ugvwatch/replay/recording_writer.hpp"
 #include "ugvwatch/replay/slot_writer.hpp"
 
-namespace ugvwatch::camera {
+namespace ugvwatch::replay {
 
 struct CameraRecorderCounters {
   std::uint64_t frames = 0;           // handed to the writer
@@ -29,8 +29,7 @@ class CameraRecorder {
 
   // Writes through `writer`, which must outlive the recorder. Every slot is reserved for frames of
   // `max_frame_bytes` (stride x height); a larger frame grows its slot once, on first use.
-  CameraRecorder(replay::RecordingWriter& writer, std::size_t max_frame_bytes,
-                 std::size_t slots = kDefaultSlots);
+  CameraRecorder(RecordingWriter& writer, std::size_t max_frame_bytes, std::size_t slots = kDefaultSlots);
   ~CameraRecorder();
   CameraRecorder(const CameraRecorder&) = delete;
   CameraRecorder& operator=(const CameraRecorder&) = delete;
@@ -46,12 +45,12 @@ class CameraRecorder {
 
  private:
   struct Slot {
-    replay::FrameHeader header;
+    FrameHeader header;
     std::vector<std::byte> pixels;
   };
 
   std::atomic<std::uint64_t> frames_{0};
-  replay::SlotWriter<Slot> writer_;
+  SlotWriter<Slot> writer_;
 };
 
-}  // namespace ugvwatch::camera
+}  // namespace ugvwatch::replay

@@ -13,10 +13,12 @@
 
 #include "ugvwatch/camera/camera.hpp"
 
-namespace ugvwatch::camera {
+namespace ugvwatch::replay {
 
-[[nodiscard]] std::unique_ptr<Camera> make_recorded_camera(std::filesystem::path recording, double speed,
-                                                           std::chrono::milliseconds stale_after,
-                                                           CameraCallbacks callbacks, const CameraTiming& timing = {});
+[[nodiscard]] std::unique_ptr<camera::Camera> make_recorded_camera(std::filesystem::path recording,
+                                                                   double speed,
+                                                                   std::chrono::milliseconds stale_after,
+                                                                   camera::CameraCallbacks callbacks,
+                                                                   const camera::CameraTiming& timing = {});
 
-}  // namespace ugvwatch::camera
+}  // namespace ugvwatch::replay

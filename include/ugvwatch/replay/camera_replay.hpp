@@ -11,7 +11,7 @@
 #include "ugvwatch/frame.hpp"
 #include "ugvwatch/replay/recording_reader.hpp"
 
-namespace ugvwatch::camera {
+namespace ugvwatch::replay {
 
 struct CameraReplayCounters {
   std::uint64_t frames = 0;             // returned
@@ -21,8 +21,8 @@ struct CameraReplayCounters {
 class CameraReplay {
  public:
   // Fails like RecordingReader::open, and when the recording has no camera stream.
-  static replay::Result<CameraReplay> open(const std::filesystem::path& dir);
-  explicit CameraReplay(replay::RecordingReader reader);
+  static Result<CameraReplay> open(const std::filesystem::path& dir);
+  explicit CameraReplay(RecordingReader reader);
 
   // Added to every frame's stamps (a soak replays a recording pass after pass, each pass later than
   // the one before, as the laser replay's offset does). Set before the first next_frame().
@@ -40,14 +40,14 @@ class CameraReplay {
       const std::function<bool()>& keep_going = [] { return true; });
 
   [[nodiscard]] const CameraReplayCounters& counters() const { return counters_; }
-  [[nodiscard]] const replay::RecordingReader& reader() const { return reader_; }
+  [[nodiscard]] const RecordingReader& reader() const { return reader_; }
 
  private:
-  replay::RecordingReader reader_;
-  Mono8Converter converter_;
+  RecordingReader reader_;
+  camera::Mono8Converter converter_;
   Frame frame_;
   CameraReplayCounters counters_;
   std::int64_t offset_ns_ = 0;
 };
 
-}  // namespace ugvwatch::camera
+}  // namespace ugvwatch::replay
