@@ -173,8 +173,11 @@ TEST_CASE("mqtt: a killed broker leaves detection and UDP alarms going, and its 
   REQUIRE(subscriber->wait_for([](const auto& m) { return count_on(m, "/detection") > 20; }, 20s));
   const auto after_messages = subscriber->messages();
   const auto after = testing::seqs_on(after_messages, "/detection");
-  // The same process's numbering, on from where it was: no daemon restart.
-  CHECK(after.front() > before.back());
+  // The same process's numbering, on from where it was: no daemon restart. The first seqs may be
+  // detections sent again after the reconnect (unacknowledged when the broker died: among the 20
+  // newest, which may be in flight), so it is the newest that must be past what came before.
+  CHECK(*std::max_element(after.begin(), after.end()) > before.back());
+  CHECK(after.front() + 20 >= before.back());
   // In order, but for the detections unacknowledged when the broker died: libmosquitto sends
   // those again after the reconnect, and they may come after newer ones (at most the 20 that
   // may be in flight; a subscriber sees them as late, not lost).
