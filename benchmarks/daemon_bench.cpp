@@ -9,7 +9,7 @@
 #include <opencv2/core/utility.hpp>
 #include <thread>
 
-#include "ugvwatch/camera/simulated_camera.hpp"
+#include "live_camera.hpp"
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/config/load.hpp"
 #include "ugvwatch/daemon/daemon.hpp"
@@ -52,13 +52,6 @@ config::Config bench_config(std::uint16_t laser_port) {
   return std::move(c).value();
 }
 
-// The same scene seen by a simulated camera: real pedestrians composited where its people stand.
-// The sprites are cut out of OpenCV's sample video once (seconds), before any timing starts.
-std::shared_ptr<const vision::synthesis::SpriteLibrary> sprites() {
-  static const auto library = sim::load_sample_sprites(fs::temp_directory_path() / "ugvwatch-bench-sprites");
-  return library;
-}
-
 // A recording of the gym_moving scene, written once per process; with `camera_fps` > 0 it also
 // holds the frames of a camera watching the same scene.
 const fs::path& recording(double seconds, double camera_fps = 0) {
@@ -75,7 +68,7 @@ const fs::path& recording(double seconds, double camera_fps = 0) {
     if (camera_fps > 0) {
       const auto config = bench_config(1);
       auto renderer = std::make_shared<sim::SceneFrameRenderer>(config.calibration, config.camera.width,
-                                                                config.camera.height, sprites());
+                                                                config.camera.height, bench::sprites());
       auto scene = std::make_shared<sim::SceneSimulator>(o.scene, o.seed);
       o.camera_fps = camera_fps;
       o.render_frame = [renderer, scene](std::int64_t scene_ns, Frame& frame) {
@@ -88,39 +81,7 @@ const fs::path& recording(double seconds, double camera_fps = 0) {
   return dir;
 }
 
-// The frames of the run are rendered before it starts, as a camera's DMA would deliver them: the
-// compositing of semi-synthetic frames is the simulator's cost, not the daemon's, and must not
-// compete with the pipeline for the two cores.
 constexpr double kLatencyRunSeconds = 12.0;
-
-std::shared_ptr<const std::vector<Frame>> prerender_frames(const config::Config& config, double fps) {
-  const sim::SceneFrameRenderer renderer(config.calibration, config.camera.width, config.camera.height, sprites());
-  sim::SceneSimulator scene(sim::ScenarioKind::gym_moving, 3);
-  const auto period_ns = static_cast<std::int64_t>(1e9 / fps);
-  auto frames = std::make_shared<std::vector<Frame>>();
-  for (std::int64_t t = 0; t < static_cast<std::int64_t>((kLatencyRunSeconds + 3) * 1e9); t += period_ns) {
-    frames->emplace_back();
-    renderer.render(scene.scan_at(t), frames->size(), frames->back());
-  }
-  return frames;
-}
-
-// Frame k shows the scene at k frame periods after `scene_epoch_ns` (CLOCK_REALTIME).
-std::unique_ptr<camera::Camera> replaying_camera(std::shared_ptr<const std::vector<Frame>> frames, double fps,
-                                                 std::int64_t scene_epoch_ns, camera::CameraCallbacks callbacks) {
-  const auto period_ns = static_cast<std::int64_t>(1e9 / fps);
-  return std::make_unique<camera::SimulatedCamera>(
-      fps,
-      [frames = std::move(frames), period_ns, scene_epoch_ns](std::int64_t exposure_ns, Frame& frame) {
-        const auto k = static_cast<std::size_t>(std::max<std::int64_t>(0, exposure_ns - scene_epoch_ns) / period_ns);
-        const Frame& source = (*frames)[std::min(k, frames->size() - 1)];
-        frame.width = source.width;
-        frame.height = source.height;
-        frame.stride = source.stride;
-        frame.pixels.assign(source.pixels.begin(), source.pixels.end());
-      },
-      std::move(callbacks));
-}
 
 void live_latency(benchmark::State& state, bool with_camera) {
   constexpr double kFps = 30.0;
@@ -131,7 +92,7 @@ void live_latency(benchmark::State& state, bool with_camera) {
     if (with_camera) {
       config.camera.backend = config::CameraBackend::aravis;  // replaced by the simulated camera below
       config.camera.fps = kFps;
-      frames = prerender_frames(config, kFps);
+      frames = bench::prerender_frames(config, kFps, kLatencyRunSeconds + 3);
     }
     state.ResumeTiming();
     // The sensor's scene starts at time 0 when it starts, as the frames do.
@@ -143,7 +104,7 @@ void live_latency(benchmark::State& state, bool with_camera) {
     options.handle_signals = false;
     if (with_camera) {
       options.camera_factory = [frames, scene_epoch_ns](camera::CameraCallbacks callbacks) {
-        return replaying_camera(frames, kFps, scene_epoch_ns, std::move(callbacks));
+        return bench::replaying_camera(frames, kFps, scene_epoch_ns, std::move(callbacks));
       };
     }
     daemon::Daemon d(options, config);

@@ -3,7 +3,10 @@
 //   receiver and an MQTT subscriber of a local mosquitto broker (QoS 1), p50 and p99 of each;
 // - the daemon's own scan → datagram latency with MQTT off and then on (A/B, same case), which
 //   says whether the broker costs the pipeline anything.
-// Needs Debian's mosquitto (/usr/sbin/mosquitto); without it the case says so and is skipped.
+// - camera on (40 Hz laser + 30 fps simulated camera), the daemon's scan → datagram p99 with the
+//   MQTT fleet output and the view's debug stream both off and both on (docs/view.md), runs
+//   alternating off, on, off, on, so that a drift of the machine's load shows in both.
+// Needs Debian's mosquitto (/usr/sbin/mosquitto); without it the cases say so and are skipped.
 #include <benchmark/benchmark.h>
 #include <signal.h>
 #include <spawn.h>
@@ -17,6 +20,7 @@
 #include <mutex>
 #include <thread>
 
+#include "live_camera.hpp"
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/config/load.hpp"
 #include "ugvwatch/daemon/daemon.hpp"
@@ -200,4 +204,109 @@ void BM_MqttLatencyAgainstUdp(benchmark::State& state) {
 
 }  // namespace
 
+// One live run with the camera, `outputs` on: MQTT to the broker on `broker_port` and the debug
+// stream to a receiver that reads it as `ugvwatch view` does. Returns the pipeline's p99 and what
+// the stream delivered.
+struct CameraRunFigures {
+  double pipeline_p99 = 0;
+  double pipeline_p50 = 0;
+  std::uint64_t cycles = 0;
+  std::uint64_t stream_cycles = 0;
+  std::uint64_t stream_images = 0;
+};
+
+CameraRunFigures camera_run(bool outputs, std::uint16_t broker_port,
+                            const std::shared_ptr<const std::vector<Frame>>& frames, double fps) {
+  CameraRunFigures f;
+  output::ReceiverOptions ro;
+  ro.bind = output::parse_bind_address("127.0.0.1:0").value();
+  auto stream = output::DatagramReceiver::open(ro).value();
+  std::atomic<bool> stop{false};
+  std::atomic<std::uint64_t> stream_cycles{0};
+  std::atomic<std::uint64_t> stream_images{0};
+  std::thread viewer([&] {
+    while (!stop) {
+      auto got = stream->receive(std::chrono::milliseconds(50));
+      if (!got || !got.value()) continue;
+      if (got.value()->bytes.starts_with(R"({"type":"cycle")")) ++stream_cycles;
+      if (got.value()->bytes.starts_with(R"({"type":"image")")) ++stream_images;
+    }
+  });
+  sim::SimulatedSensor sensor({}, std::make_unique<sim::SceneScanSource>(sim::ScenarioKind::gym_moving, 3));
+  const auto scene_epoch_ns = realtime_ns();
+  sensor.start();
+  // Alarms to a closed loopback port: sending costs what it costs, nobody needs to listen.
+  auto config =
+      bench_config(sensor.port(), 9, outputs ? "mqtt://127.0.0.1:" + std::to_string(broker_port) : "");
+  config.camera.backend = config::CameraBackend::aravis;  // replaced by the simulated camera below
+  config.camera.fps = fps;
+  if (outputs) config.view.stream = "127.0.0.1:" + std::to_string(stream->local_address().port());
+  daemon::DaemonOptions options;
+  options.handle_signals = false;
+  options.camera_factory = [frames, scene_epoch_ns, fps](camera::CameraCallbacks callbacks) {
+    return bench::replaying_camera(frames, fps, scene_epoch_ns, std::move(callbacks));
+  };
+  daemon::Daemon d(options, config);
+  std::thread runner([&] { d.run(); });
+  std::this_thread::sleep_for(std::chrono::duration<double>(kRunSeconds));
+  const auto stats = d.pipeline_stats();
+  d.request_stop();
+  runner.join();
+  stop = true;
+  viewer.join();
+  f.pipeline_p50 = stats.latency_ms_p50;
+  f.pipeline_p99 = stats.latency_ms_p99;
+  f.cycles = stats.cycles;
+  f.stream_cycles = stream_cycles;
+  f.stream_images = stream_images;
+  return f;
+}
+
+void BM_LiveLatencyCameraOutputsAB(benchmark::State& state) {
+  if (::access(kBroker, X_OK) != 0) {
+    state.SkipWithError("mosquitto is not installed (tools/install-deps)");
+    return;
+  }
+  constexpr double kFps = 30.0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto frames = bench::prerender_frames(bench_config(1, 9, ""), kFps, kRunSeconds + 3);
+    const auto port = free_port();
+    Broker broker(port);
+    state.ResumeTiming();
+    if (!broker.started()) {
+      state.SkipWithError("mosquitto did not start");
+      return;
+    }
+    std::vector<CameraRunFigures> off;
+    std::vector<CameraRunFigures> on;
+    for (int round = 0; round < 2; ++round) {
+      off.push_back(camera_run(false, port, frames, kFps));
+      on.push_back(camera_run(true, port, frames, kFps));
+    }
+    const auto mean_p99 = [](const std::vector<CameraRunFigures>& runs) {
+      double sum = 0;
+      for (const auto& r : runs) sum += r.pipeline_p99;
+      return sum / static_cast<double>(runs.size());
+    };
+    state.counters["off_p99_ms"] = mean_p99(off);
+    state.counters["on_p99_ms"] = mean_p99(on);
+    state.counters["on_minus_off_p99_ms"] = mean_p99(on) - mean_p99(off);
+    state.counters["off_p99_runs_ms_a"] = off[0].pipeline_p99;
+    state.counters["off_p99_runs_ms_b"] = off[1].pipeline_p99;
+    state.counters["on_p99_runs_ms_a"] = on[0].pipeline_p99;
+    state.counters["on_p99_runs_ms_b"] = on[1].pipeline_p99;
+    state.counters["on_p50_ms"] = (on[0].pipeline_p50 + on[1].pipeline_p50) / 2;
+    state.counters["off_p50_ms"] = (off[0].pipeline_p50 + off[1].pipeline_p50) / 2;
+    state.counters["stream_cycles_per_cycle"] =
+        static_cast<double>(on[0].stream_cycles + on[1].stream_cycles) /
+        static_cast<double>(on[0].cycles + on[1].cycles);
+    state.counters["stream_images_per_s"] =
+        static_cast<double>(on[0].stream_images + on[1].stream_images) / (2 * kRunSeconds);
+  }
+  state.SetLabel(
+      "scan to datagram, 40 Hz laser + 30 fps simulated camera: MQTT and view.stream off, on, off, on");
+}
+
 BENCHMARK(BM_MqttLatencyAgainstUdp)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_LiveLatencyCameraOutputsAB)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();

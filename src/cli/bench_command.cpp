@@ -53,8 +53,9 @@ class MarkdownReporter : public benchmark::BenchmarkReporter {
   [[nodiscard]] const std::vector<std::string>& rows() const { return rows_; }
 
   // The figures the goals are stated in, from this run's rows: the full frame against the
-  // adaptive ROIs of 3 and 5 clusters (docs/benchmarks.md: at most 1/30 for 5), and the replay
-  // with camera frames under the shipped configuration. Empty when those cases did not run.
+  // adaptive ROIs of 3 and 5 clusters (docs/benchmarks.md: at most 1/30 for 5), the replay
+  // with camera frames under the shipped configuration, the MQTT path against UDP, and the
+  // camera-on latency with MQTT and the debug stream on and off. Empty when those cases did not run.
   [[nodiscard]] std::string goal_lines() const {
     std::string lines;
     const auto* full = find("BM_VisionFullFrameDetectMultiScale");
@@ -73,10 +74,34 @@ class MarkdownReporter : public benchmark::BenchmarkReporter {
                              it->second);
       }
     }
+    if (const auto* mqtt = find("BM_MqttLatencyAgainstUdp"); mqtt != nullptr && has(*mqtt, "mqtt_p99_ms")) {
+      const auto& c = mqtt->counters;
+      lines += fmt::format(
+          "- MQTT fleet output, camera off: sensor stamp to subscriber p50 {:.1f} / p99 {:.1f} ms over the "
+          "broker (QoS 1) "
+          "against p50 {:.1f} / p99 {:.1f} ms over UDP, {:.0f} and {:.0f} detections received; the daemon's "
+          "own p99 "
+          "{:.2f} ms with MQTT off, {:.2f} ms on\n",
+          c.at("mqtt_p50_ms"), c.at("mqtt_p99_ms"), c.at("udp_p50_ms"), c.at("udp_p99_ms"), c.at("mqtt_n"),
+          c.at("udp_n"), c.at("off_pipeline_p99_ms"), c.at("on_pipeline_p99_ms"));
+    }
+    if (const auto* ab = find("BM_LiveLatencyCameraOutputsAB"); ab != nullptr && has(*ab, "on_p99_ms")) {
+      const auto& c = ab->counters;
+      lines += fmt::format(
+          "- camera on, MQTT and the view's debug stream both on: scan to datagram p99 {:.2f} ms against "
+          "{:.2f} ms "
+          "with both off ({:+.2f} ms; the goal: within 2 ms), {:.2f} debug messages per cycle, {:.1f} "
+          "images/s\n",
+          c.at("on_p99_ms"), c.at("off_p99_ms"), c.at("on_minus_off_p99_ms"), c.at("stream_cycles_per_cycle"),
+          c.at("stream_images_per_s"));
+    }
     return lines;
   }
 
  private:
+  static bool has(const auto& figures, const std::string& counter) {
+    return figures.counters.count(counter) != 0;
+  }
   struct Figures {
     std::string name;
     double wall_ns = 0;

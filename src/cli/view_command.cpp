@@ -1,7 +1,8 @@
-// ugvwatch view --replay DIR [--bind ADDR:PORT]: the detection pipeline over a recording, shown
-// live in a browser page (docs/view.md). The daemon's own code runs the recording (as
-// `ugvwatchd --replay` does) with a cycle observer that paces it for a person and hands every
-// cycle to the page's server; no alarm datagram leaves the process.
+// ugvwatch view [--replay DIR | --stream ADDR:PORT] [--bind ADDR:PORT]: what the detector sees,
+// live in a browser page (docs/view.md). With --replay, the daemon's own code runs the recording
+// (as `ugvwatchd --replay` does) with a cycle observer that paces it for a person and hands every
+// cycle to the page's server; no alarm datagram leaves the process. Without, it relays the debug
+// stream a running daemon sends to a loopback port (its view.stream).
 #include <atomic>
 #include <chrono>
 #include <iostream>
@@ -13,9 +14,12 @@
 #include "subcommands.hpp"
 #include "ugvwatch/common/clock.hpp"
 #include "ugvwatch/common/logging.hpp"
+#include "ugvwatch/common/repeat_limiter.hpp"
 #include "ugvwatch/daemon/daemon.hpp"
+#include "ugvwatch/output/datagram_receiver.hpp"
 #include "ugvwatch/view/cycle_message.hpp"
 #include "ugvwatch/view/replay_pacer.hpp"
+#include "ugvwatch/view/stream_relay.hpp"
 #include "ugvwatch/view/view_server.hpp"
 #include "ugvwatch/wiring/view_options.hpp"
 
@@ -27,6 +31,7 @@ constexpr std::int64_t kImageIntervalNs = 200'000'000;  // at most 5 camera imag
 
 struct Options {
   std::string replay;
+  std::string stream = "127.0.0.1:5610";
   std::string bind = "127.0.0.1:8080";
   double speed = 1.0;
   bool paused = false;
@@ -82,17 +87,71 @@ class CycleRelay {
   std::int64_t last_image_ns_ = 0;
 };
 
-int run(const Options& o) {
-  view::ViewServerOptions server_options;
-  if (!split_bind(o.bind, server_options)) {
-    std::cerr << "ugvwatch view: --bind: expected ADDRESS:PORT, got '" << o.bind << "'\n";
+// A running daemon: its debug stream's datagrams, checked and handed to the page as they come.
+int run_live(const Options& o, const view::ViewServerOptions& server_options) {
+  auto bind = output::parse_bind_address(o.stream);
+  if (!bind) {
+    std::cerr << "ugvwatch view: --stream: " << bind.error().message << "\n";
     return 2;
   }
+  output::ReceiverOptions receiver_options;
+  receiver_options.bind = bind.value();
+  auto receiver = output::DatagramReceiver::open(receiver_options);
+  if (!receiver) {
+    std::cerr << "ugvwatch view: --stream " << o.stream << ": " << receiver.error().message << "\n";
+    return 1;
+  }
+  install_interrupt_handlers();
+  std::unique_ptr<view::ViewServer> server;
+  try {
+    server = std::make_unique<view::ViewServer>(server_options, [](std::string_view control) {
+      spdlog::info("view: '{}' ignored: a running daemon is not paused or stepped", control);
+    });
+  } catch (const std::exception& e) {
+    std::cerr << "ugvwatch " << e.what() << "\n";
+    return 1;
+  }
+  const auto stream_address = receiver.value()->local_address().to_string();
+  std::cout << "view: " << server->url() << std::endl;
+  std::cerr << "view: waiting for a daemon's debug stream on " << stream_address << " (its view.stream = \""
+            << stream_address << "\")\n";
+
+  RepeatLimiter refused_log;
+  bool receiving = false;
+  while (!interrupted()) {
+    auto got = receiver.value()->receive(std::chrono::milliseconds(100));
+    if (!got) {
+      spdlog::warn("view: --stream {}: {}", stream_address, got.error().message);
+      continue;
+    }
+    if (!got.value()) continue;
+    const auto& datagram = *got.value();
+    const auto kind = datagram.cut ? std::nullopt : view::stream_message_kind(datagram.bytes);
+    if (!kind) {
+      if (refused_log.admit(monotonic_ns())) {
+        spdlog::warn("view: a datagram of {} bytes from {} is not a debug-stream message{}; not shown{}",
+                     datagram.bytes.size(), datagram.source.to_string(),
+                     datagram.cut ? " (cut at 64 KiB)" : "", refused_log.note());
+      }
+      continue;
+    }
+    if (!receiving) {
+      receiving = true;
+      std::cerr << "view: receiving the debug stream of " << datagram.source.to_string() << "\n";
+    }
+    server->publish(*kind, std::string(datagram.bytes));
+  }
+  server->stop();
+  return 0;
+}
+
+int run_replay(const Options& o, const view::ViewServerOptions& server_options) {
   auto config = o.config.load("ugvwatch view");
   if (!config) return 2;
   // The view shows the detections; it does not raise alarms on the network.
   config->alarm.destinations.clear();
   config->record.directory.clear();
+  config->view.stream.clear();
 
   install_interrupt_handlers();
   // As ugvwatchd does: the vision stage's helpers are the parallelism, not OpenCV's own pool.
@@ -150,18 +209,35 @@ int run(const Options& o) {
   return 0;
 }
 
+int run(const Options& o) {
+  view::ViewServerOptions server_options;
+  if (!split_bind(o.bind, server_options)) {
+    std::cerr << "ugvwatch view: --bind: expected ADDRESS:PORT, got '" << o.bind << "'\n";
+    return 2;
+  }
+  return o.replay.empty() ? run_live(o, server_options) : run_replay(o, server_options);
+}
+
 }  // namespace
 
 Runner add_view(CLI::App& app) {
   auto o = std::make_shared<Options>();
-  auto* sub = app.add_subcommand("view", "Show what the detector sees in a web page (a recording replayed)");
-  sub->add_option("--replay", o->replay, "recording directory to run the pipeline over")->required();
+  auto* sub = app.add_subcommand(
+      "view",
+      "Show what the detector sees in a web page: a recording replayed, or a running daemon's debug stream");
+  auto* replay = sub->add_option("--replay", o->replay, "recording directory to run the pipeline over");
+  sub->add_option(
+         "--stream", o->stream,
+         "without --replay: ADDRESS:PORT to receive a running daemon's debug stream on (its view.stream)")
+      ->capture_default_str()
+      ->excludes(replay);
   sub->add_option("--bind", o->bind, "ADDRESS:PORT to serve the page on (port 0: any free port, printed)")
       ->capture_default_str();
   sub->add_option("--speed", o->speed, "replay speed to start with (1 = recorded time; the page changes it)")
       ->check(CLI::Range(view::ReplayPacer::kMinSpeed, view::ReplayPacer::kMaxSpeed))
-      ->capture_default_str();
-  sub->add_flag("--paused", o->paused, "start paused (the page's step and resume go on)");
+      ->capture_default_str()
+      ->needs(replay);
+  sub->add_flag("--paused", o->paused, "start paused (the page's step and resume go on)")->needs(replay);
   o->config.add_to(*sub);
   return [o] { return run(*o); };
 }

@@ -1,6 +1,7 @@
 #include "ugvwatch/config/address.hpp"
 
 #include <arpa/inet.h>
+#include <netinet/in.h>
 
 #include <algorithm>
 #include <array>
@@ -196,6 +197,13 @@ Result<BrokerAddress> parse_broker_url(std::string_view text) {
   if (!endpoint) return endpoint.errors();
   address.endpoint = std::move(endpoint).value();
   return address;
+}
+
+bool is_loopback(const HostPort& endpoint) {
+  if (endpoint.kind == HostKind::ipv4) return endpoint.host.starts_with("127.");
+  if (endpoint.kind != HostKind::ipv6) return false;
+  in6_addr address{};
+  return inet_pton(AF_INET6, endpoint.host.c_str(), &address) == 1 && IN6_IS_ADDR_LOOPBACK(&address);
 }
 
 }  // namespace ugvwatch::config

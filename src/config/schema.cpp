@@ -707,6 +707,22 @@ std::vector<Setting> build_settings() {
   mqtt("queue_messages", &MqttSettings::queue_messages, integer(1, 100000));
   mqtt("reconnect_backoff_min_ms", &MqttSettings::reconnect_backoff_min_ms, integer(10, 600000));
   mqtt("reconnect_backoff_max_ms", &MqttSettings::reconnect_backoff_max_ms, integer(10, 600000));
+  // [view]: the debug stream is an output socket of its own; a change reopens it.
+  const auto view = [&s](std::string_view name, auto member, auto codec) {
+    s.push_back(make("view", name, R::output, &Config::view, member, std::move(codec)));
+  };
+  view("stream", &ViewSettings::stream, text([](const std::string& value) -> std::string {
+         if (value.empty()) return "";
+         auto parsed = parse_udp_destination(value);
+         if (!parsed) return parsed.errors().front().message;
+         if (!is_loopback(parsed.value().endpoint))
+           return "\"" + value + "\": the debug stream has no authentication and goes to the loopback only " +
+                  "(127.0.0.0/8 or [::1], e.g. \"127.0.0.1:5610\"); reach it from elsewhere through an SSH "
+                  "tunnel";
+         return "";
+       }));
+  view("image_hz", &ViewSettings::image_hz, number(closed(0.0, 30.0)));
+  view("image_width", &ViewSettings::image_width, integer(64, 1920));
   // [pipeline]: queues and threads are sized once.
   const auto pipeline = [&s](std::string_view name, auto member, auto codec) {
     s.push_back(make("pipeline", name, R::process, &Config::pipeline, member, std::move(codec)));
@@ -753,9 +769,9 @@ std::vector<Setting> settings() {
 }
 
 std::span<const std::string_view> sections() {
-  static constexpr std::array<std::string_view, 14> names{
-      "node",     "laser", "camera", "calibration", "segmentation", "laser_model", "vision",
-      "fusion",   "tracking", "alarm", "mqtt",      "pipeline",     "record",      "replay"};
+  static constexpr std::array<std::string_view, 15> names{
+      "node",     "laser", "camera", "calibration", "segmentation", "laser_model", "vision", "fusion",
+      "tracking", "alarm", "mqtt",   "view",        "pipeline",     "record",      "replay"};
   return names;
 }
 

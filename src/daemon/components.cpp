@@ -12,6 +12,7 @@
 #include "ugvwatch/wiring/model_location.hpp"
 #include "ugvwatch/wiring/mqtt_options.hpp"
 #include "ugvwatch/wiring/sensor_options.hpp"
+#include "ugvwatch/wiring/view_options.hpp"
 #include "ugvwatch/wiring/vision_options.hpp"
 #include "vision_stage.hpp"
 
@@ -287,6 +288,16 @@ output::Result<std::unique_ptr<mqtt::MqttOutput>> Components::make_mqtt(const co
   auto made = mqtt::MqttOutput::create(std::move(options).value());
   if (!made) return made.error();
   return std::move(made).value();
+}
+
+output::Result<std::shared_ptr<view::DebugStream>> Components::make_debug_stream(
+    const config::Config& settings) {
+  if (settings.view.stream.empty()) return std::shared_ptr<view::DebugStream>();
+  auto made = view::DebugStream::open(wiring::debug_stream_options(settings));
+  if (!made) return made.error();
+  spdlog::info("view: debug stream to {} (ugvwatch view --stream {})", settings.view.stream,
+               settings.view.stream);
+  return std::shared_ptr<view::DebugStream>(std::move(made).value());
 }
 
 void Components::replace_mqtt(std::unique_ptr<mqtt::MqttOutput> next) {

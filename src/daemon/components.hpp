@@ -27,6 +27,7 @@
 #include "ugvwatch/replay/camera_recorder.hpp"
 #include "ugvwatch/replay/laser_recorder.hpp"
 #include "ugvwatch/replay/recording_writer.hpp"
+#include "ugvwatch/view/debug_stream.hpp"
 
 namespace ugvwatch::daemon {
 
@@ -79,6 +80,10 @@ struct Components {
   // The fleet output (null: mqtt.url = ""), fed by the publisher; main thread only, swapped by a
   // reload under publisher_mutex.
   std::unique_ptr<mqtt::MqttOutput> mqtt;
+  // The debug stream for `ugvwatch view` (null: view.stream = ""). Read by the sink's observer on
+  // the pipeline thread, and replaced by a reload there, between two cycles; shared, so that the
+  // replacement can travel in a copyable update.
+  std::shared_ptr<view::DebugStream> debug_stream;
   std::unique_ptr<AlarmSink> sink;
   std::unique_ptr<pipeline::Pipeline> pipeline;
 
@@ -143,6 +148,9 @@ struct Components {
 
   // The fleet output a configuration asks for (null when mqtt.url is ""), not started.
   [[nodiscard]] static output::Result<std::unique_ptr<mqtt::MqttOutput>> make_mqtt(const config::Config& settings);
+  // The debug stream a configuration asks for (null when view.stream is "").
+  [[nodiscard]] static output::Result<std::shared_ptr<view::DebugStream>> make_debug_stream(
+      const config::Config& settings);
   // Stops the running fleet output (its "offline" published) and starts `next` in its place.
   void replace_mqtt(std::unique_ptr<mqtt::MqttOutput> next);
 

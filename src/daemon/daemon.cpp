@@ -126,8 +126,16 @@ Result<std::unique_ptr<Components>> Daemon::build(const config::Config& config) 
   if (!fleet) return error_message(fleet.error().message);
   c->mqtt = std::move(fleet).value();
   c->publisher->set_fleet_output(c->mqtt.get());
+  auto stream = Components::make_debug_stream(config);
+  if (!stream) return error_message(stream.error().message);
+  c->debug_stream = std::move(stream).value();
   c->sink = std::make_unique<AlarmSink>(config, *c->publisher, c->publisher_mutex);
-  if (options_.cycle_observer) c->sink->set_observer(options_.cycle_observer);
+  // A reload may start the debug stream later, so the sink always looks.
+  c->sink->set_observer([raw = c.get(), observer = options_.cycle_observer](const ObservedCycle& cycle) {
+    if (raw->debug_stream)
+      raw->debug_stream->publish({cycle.cycle, cycle.detection, cycle.datagram_seq, cycle.tracking});
+    if (observer) observer(cycle);
+  });
   // Odometry is a live input: a replay has none recorded, and tracks on replay stay robot-relative.
   if (!c->replay && config.tracking.enabled && !config.tracking.odometry.empty()) {
     auto odometry = OdometryInput::open(config.tracking.odometry);

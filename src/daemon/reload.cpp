@@ -51,6 +51,7 @@ struct ReloadPlan {
   bool stages = false;
   bool output = false;
   bool mqtt = false;  // the MQTT client restarts (its settings, or the node name in its topics)
+  bool debug_stream = false;
   bool odometry = false;
   bool tracking = false;  // the tracks start afresh
   bool log_level = false;
@@ -68,6 +69,7 @@ ReloadPlan plan_reload(const config::ConfigChanges& changes, bool replay) {
   plan.stages = changes.affects(ReloadScope::detectors) || changes.affects(ReloadScope::camera_driver);
   plan.output = changes.affects(ReloadScope::output);
   plan.mqtt = changes.affects(ReloadScope::mqtt_client) || changed(changes, "node.name");
+  plan.debug_stream = changed_in(changes, "view");
   plan.odometry = live_sensors && (changed(changes, "tracking.enabled") || changed(changes, "tracking.odometry"));
   plan.tracking = changed_in(changes, "tracking");
   plan.log_level = changed(changes, "node.log_level");
@@ -83,6 +85,7 @@ struct NewParts {
   std::optional<DetectionStages> stages;
   std::unique_ptr<output::UdpSender> sender;
   std::unique_ptr<mqtt::MqttOutput> mqtt;
+  std::shared_ptr<view::DebugStream> debug_stream;
   std::unique_ptr<OdometryInput> odometry;
   std::optional<RecordingParts> recording;
   std::unique_ptr<camera::Camera> camera;
@@ -106,6 +109,11 @@ Status build_parts(Components& c, const config::Config& next, const ReloadPlan& 
     auto made = Components::make_mqtt(next);
     if (!made) return error_message(made.error().message);
     parts.mqtt = std::move(made).value();
+  }
+  if (plan.debug_stream) {
+    auto made = Components::make_debug_stream(next);
+    if (!made) return error_message(made.error().message);
+    parts.debug_stream = std::move(made).value();
   }
   if (plan.odometry && next.tracking.enabled && !next.tracking.odometry.empty()) {
     auto opened = OdometryInput::open(next.tracking.odometry);
@@ -150,7 +158,9 @@ void swap_between_cycles(Components& c, const config::Config& next, const Reload
     model.emplace(parts.stages->model_path, parts.stages->model_crc32);
     spdlog::info("laser model: {} (crc32 {})", model->first, model->second);
   }
-  update.also = [raw = &c, next, plan, odometry, model] {
+  // The old debug stream goes on the pipeline thread, the one that sends on it.
+  update.also = [raw = &c, next, plan, odometry, model, stream = std::move(parts.debug_stream)] {
+    if (plan.debug_stream) raw->debug_stream = stream;
     raw->sink->apply(next, plan.tracking);
     if (plan.odometry) raw->sink->set_odometry(odometry);
     // With the stages it describes, so that no heartbeat names a model the cycles do not use.

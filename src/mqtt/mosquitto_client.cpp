@@ -59,6 +59,11 @@ output::Result<MosquittoPtr> make_client(const BrokerOptions& options, const std
 std::string describe_failure(int rc, int saved_errno) {
   std::string text = rc == MOSQ_ERR_ERRNO ? std::strerror(saved_errno) : mosquitto_strerror(rc);
   if (!text.empty() && text.back() == '.') text.pop_back();  // it goes inside a sentence
+  // libmosquitto keeps OpenSSL's own reason to itself; these are what a TLS failure comes down to.
+  if (rc == MOSQ_ERR_TLS)
+    text +=
+        " (a broker certificate not signed by mqtt.ca_file or not for this host, or one the broker wants "
+        "from the client)";
   return text;
 }
 

@@ -133,8 +133,8 @@ class UdpSender::Impl {
     ++stats[index].errors;
     ++total_errors;
     auto& log = error_logs[index];
-    if (log.admit(monotonic_ns()))
-      spdlog::warn("alarm destination {}: datagram not delivered: {}{}", stats[index].destination,
+    if (!options.log_name.empty() && log.admit(monotonic_ns()))
+      spdlog::warn("{} {}: datagram not delivered: {}{}", options.log_name, stats[index].destination,
                    stats[index].last_error, log.note());
   }
 

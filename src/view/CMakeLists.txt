@@ -9,7 +9,14 @@ add_custom_command(
   COMMENT "Embedding the view page"
   VERBATIM)
 
-ugvwatch_add_module(ugvwatch_view
-  SOURCES view_server.cpp cycle_message.cpp replay_pacer.cpp ${page_source}
+# The page's messages and the daemon's debug stream of them: what ugvwatchd links.
+ugvwatch_add_module(ugvwatch_view_stream
+  SOURCES cycle_message.cpp debug_stream.cpp
   PUBLIC_LIBS ugvwatch_pipeline ugvwatch_output
-  PRIVATE_LIBS Boost::headers spdlog::spdlog fmt::fmt opencv_imgcodecs opencv_imgproc)
+  PRIVATE_LIBS spdlog::spdlog fmt::fmt opencv_imgcodecs opencv_imgproc)
+
+# The viewer: the HTTP + WebSocket server with the page, and the replay's pacer.
+ugvwatch_add_module(ugvwatch_view
+  SOURCES view_server.cpp replay_pacer.cpp stream_relay.cpp ${page_source}
+  PUBLIC_LIBS ugvwatch_view_stream
+  PRIVATE_LIBS Boost::headers spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json)

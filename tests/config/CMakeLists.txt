@@ -7,5 +7,6 @@ ugvwatch_test(test_config
     test_mqtt_settings.cpp
     test_overrides.cpp
     test_to_toml.cpp
+    test_view_settings.cpp
   LIBS ugvwatch_config
   SEQUENTIAL)

@@ -118,7 +118,7 @@ TEST_CASE("config: the shipped config sets every key (it documents all of them)"
     CHECK(shipped.find("\n" + std::string(unset ? "# " : "") + name + " = ") != std::string::npos);
     ++checked;
   }
-  CHECK(checked == 106);  // 14 sections; a new key must be documented in the shipped file too
+  CHECK(checked == 109);  // 15 sections; a new key must be documented in the shipped file too
 }
 
 TEST_CASE("config: a missing file is an error naming it", "[config]") {
@@ -166,5 +166,5 @@ TEST_CASE("config: docs/configuration.md has a row for every key, in its section
     CHECK(has_row);
     ++checked;
   }
-  CHECK(checked == 106);
+  CHECK(checked == 109);
 }

@@ -1,5 +1,5 @@
 ugvwatch_test(test_daemon SOURCES test_daemon_e2e.cpp test_daemon_systemd.cpp test_daemon_replay.cpp test_daemon_process.cpp test_daemon_sensor_setup.cpp test_daemon_real_scans.cpp test_daemon_camera.cpp test_daemon_faults.cpp
-  test_daemon_frame_size.cpp test_daemon_reload.cpp
+  test_daemon_frame_size.cpp test_daemon_reload.cpp test_daemon_debug_stream.cpp
   LIBS ugvwatch_daemon ugvwatch_sim_sources ugvwatch_output ugvwatch_sim_camera ugvwatch_evaluation TIMEOUT 180)
 target_compile_definitions(test_daemon PRIVATE UGVWATCH_DAEMON_PATH="$<TARGET_FILE:ugvwatchd>")
 add_dependencies(test_daemon ugvwatchd)

@@ -2,18 +2,22 @@
 // both, the way ugvwatchd is wired on a vehicle.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
 #include <variant>
 #include <vector>
 
+#include "support/debug_stream_collector.hpp"
 #include "ugvwatch/config/load.hpp"
-#include "ugvwatch/frame.hpp"
 #include "ugvwatch/daemon/daemon.hpp"
+#include "ugvwatch/frame.hpp"
 #include "ugvwatch/output/datagram_parser.hpp"
 #include "ugvwatch/output/datagram_receiver.hpp"
 #include "ugvwatch/sim/scene_scan_source.hpp"

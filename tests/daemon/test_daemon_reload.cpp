@@ -240,3 +240,52 @@ TEST_CASE("reload: a recording started by SIGHUP holds the laser's conversation 
   replay.value().run(0.0, [&](const Scan&) { ++scans; }, [] { return true; });
   CHECK(scans > 20);
 }
+
+TEST_CASE(
+    "reload: view.stream set by SIGHUP starts the debug stream between two datagrams, and cleared it ends",
+    "[daemon][process][reload][view]") {
+  testing::DebugStreamCollector stream;
+  const auto stream_port = std::to_string(stream.port());
+  const auto stream_seqs = [&stream] {
+    std::vector<std::uint64_t> seqs;
+    const std::string prefix = R"({"type":"cycle","seq":)";
+    for (const auto& text : stream.take()) {
+      REQUIRE(text.starts_with(prefix));
+      seqs.push_back(std::stoull(text.substr(prefix.size())));
+    }
+    return seqs;
+  };
+  RunningDaemon d;
+  REQUIRE(d.streaming());
+  d.rig.alarms.collect_at_least(10, 300ms, 10s);
+  CHECK(stream_seqs().empty());  // off by default
+
+  d.reload({{"view", {"stream = \"127.0.0.1:" + stream_port + "\""}}});
+  REQUIRE(d.daemon.wait_for_stderr("setting(s) applied", 5s));
+  CHECK(d.daemon.err().find("reload: view.stream \"\" -> \"127.0.0.1:" + stream_port + "\" (output)") !=
+        std::string::npos);
+  const auto across = detections(d.rig.alarms.collect_at_least(40, 1000ms, 10s));
+  const auto streamed = stream_seqs();
+  REQUIRE(streamed.size() > 20);
+  REQUIRE_FALSE(across.empty());
+  // Once the new stream runs, every detection datagram has its debug message, in order.
+  const auto lo = std::max(streamed.front(), across.front().seq);
+  const auto hi = std::min(streamed.back(), across.back().seq);
+  std::vector<std::uint64_t> datagrams;
+  for (const auto& m : across) {
+    if (m.seq >= lo && m.seq <= hi) datagrams.push_back(m.seq);
+  }
+  std::vector<std::uint64_t> messages;
+  std::copy_if(streamed.begin(), streamed.end(), std::back_inserter(messages),
+               [&](std::uint64_t seq) { return seq >= lo && seq <= hi; });
+  CHECK(datagrams.size() > 20);
+  CHECK(messages == datagrams);
+
+  d.reload({{"view", {"stream = \"\""}}});
+  REQUIRE(d.daemon.wait_for_stderr("reload: view.stream \"127.0.0.1:" + stream_port + "\" -> \"\"", 5s));
+  d.rig.alarms.collect_at_least(10, 500ms, 10s);  // the reload applied between two cycles by now
+  stream_seqs();
+  d.rig.alarms.collect(300ms);
+  CHECK(stream_seqs().empty());
+  CHECK(d.stop() == 0);
+}

@@ -6,7 +6,7 @@ find_program(UGVWATCH_MOSQUITTO_BROKER mosquitto PATHS /usr/sbin NO_DEFAULT_PATH
 find_program(UGVWATCH_MOSQUITTO_PASSWD mosquitto_passwd)
 if(UGVWATCH_MOSQUITTO_BROKER AND UGVWATCH_MOSQUITTO_PASSWD)
   # The client alone (builds without the daemon: the sanitizer trees check its threads cheaply).
-  ugvwatch_test(test_mqtt_client SOURCES test_mqtt_client.cpp LIBS ugvwatch_mqtt TIMEOUT 60)
+  ugvwatch_test(test_mqtt_client SOURCES test_mqtt_client.cpp test_mqtt_tls.cpp LIBS ugvwatch_mqtt TIMEOUT 60)
   target_compile_definitions(test_mqtt_client PRIVATE UGVWATCH_MOSQUITTO_PATH="${UGVWATCH_MOSQUITTO_BROKER}"
     UGVWATCH_MOSQUITTO_PASSWD_PATH="${UGVWATCH_MOSQUITTO_PASSWD}")
   ugvwatch_test(test_mqtt_broker SOURCES test_mqtt_daemon.cpp

@@ -35,6 +35,12 @@ inline std::uint16_t free_loopback_port() {
   return ntohs(address.sin_port);
 }
 
+inline std::uint16_t free_loopback_port_besides(std::uint16_t taken) {
+  auto port = free_loopback_port();
+  while (port == taken) port = free_loopback_port();
+  return port;
+}
+
 inline bool accepts_connections(std::uint16_t port) {
   const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
   sockaddr_in address{};
@@ -51,12 +57,30 @@ struct BrokerUser {
   std::string password;
 };
 
+// A second listener, with TLS, on a port of its own (tls_port()): the broker's certificate and key,
+// the CA that client certificates are checked against, and whether a client must present one.
+struct BrokerTls {
+  std::string ca_file;
+  std::string cert_file;
+  std::string key_file;
+  bool require_client_certificate = false;
+};
+
 class MosquittoBroker {
  public:
   // With a user: anonymous clients are refused and that user needs its password.
-  explicit MosquittoBroker(std::optional<BrokerUser> user = std::nullopt)
-      : port_(free_loopback_port()), dir_("ugvwatch-broker") {
+  explicit MosquittoBroker(std::optional<BrokerUser> user = std::nullopt,
+                           std::optional<BrokerTls> tls = std::nullopt)
+      : port_(free_loopback_port()),
+        tls_port_(tls ? free_loopback_port_besides(port_) : 0),
+        dir_("ugvwatch-broker") {
     std::ofstream conf(dir_ / "mosquitto.conf");
+    if (tls) {
+      conf << "listener " << tls_port_ << " 127.0.0.1\n"
+           << "cafile " << tls->ca_file << "\ncertfile " << tls->cert_file << "\nkeyfile " << tls->key_file
+           << "\n"
+           << "require_certificate " << (tls->require_client_certificate ? "true" : "false") << "\n";
+    }
     conf << "listener " << port_ << " 127.0.0.1\n"
          << "persistence false\n"
          << "log_dest stderr\nlog_type error\nlog_type warning\n"
@@ -78,6 +102,7 @@ class MosquittoBroker {
   MosquittoBroker& operator=(const MosquittoBroker&) = delete;
 
   [[nodiscard]] std::uint16_t port() const { return port_; }
+  [[nodiscard]] std::uint16_t tls_port() const { return tls_port_; }
   [[nodiscard]] std::string url() const { return "mqtt://127.0.0.1:" + std::to_string(port_); }
   [[nodiscard]] const std::filesystem::path& dir() const { return dir_.path(); }
 
@@ -87,7 +112,7 @@ class MosquittoBroker {
         std::vector<std::string>{UGVWATCH_MOSQUITTO_PATH, "-c", (dir_ / "mosquitto.conf").string()});
     if (!process_->started()) throw std::runtime_error("mosquitto did not start");
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-    while (!accepts_connections(port_)) {
+    while (!accepts_connections(port_) || (tls_port_ != 0 && !accepts_connections(tls_port_))) {
       if (std::chrono::steady_clock::now() > deadline)
         throw std::runtime_error("mosquitto does not listen on port " + std::to_string(port_));
       process_->read_for(std::chrono::milliseconds(20));
@@ -103,6 +128,7 @@ class MosquittoBroker {
 
  private:
   std::uint16_t port_;
+  std::uint16_t tls_port_;
   TempDir dir_;  // before process_: the broker stops before its directory goes
   std::unique_ptr<ChildProcess> process_;
 };

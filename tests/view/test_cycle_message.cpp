@@ -5,6 +5,7 @@
 #include <numbers>
 #include <opencv2/imgcodecs.hpp>
 
+#include "base64_decode.hpp"
 #include "ugvwatch/view/cycle_message.hpp"
 
 namespace {
@@ -158,20 +159,7 @@ TEST_CASE("image message is a small JPEG of the frame, with the frame's own size
   CHECK(text.size() < 40'000);
 
   // Decoded: 320 wide, the bright square where it was, scaled.
-  static const std::string kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::vector<std::uint8_t> bytes;
-  std::uint32_t acc = 0;
-  int bits = 0;
-  for (const char c : text) {
-    if (c == '=') break;
-    acc = (acc << 6) | static_cast<std::uint32_t>(kAlphabet.find(c));
-    bits += 6;
-    if (bits >= 8) {
-      bits -= 8;
-      bytes.push_back(static_cast<std::uint8_t>((acc >> bits) & 0xFF));
-    }
-  }
-  const cv::Mat image = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
+  const cv::Mat image = cv::imdecode(ugvwatch::testing::base64_decode(text), cv::IMREAD_GRAYSCALE);
   REQUIRE_FALSE(image.empty());
   CHECK(image.cols == 320);
   CHECK(image.rows == 204);

@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <regex>
 
+#include "chromium.hpp"
 #include "support/child_process.hpp"
 #include "support/temp_dir.hpp"
 #include "web_client.hpp"
@@ -18,40 +19,12 @@
 namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
+using ugvwatch::testing::body_attribute;
 using ugvwatch::testing::ChildProcess;
+using ugvwatch::testing::chromium_args;
+using ugvwatch::testing::find_chromium;
 using ugvwatch::testing::TempDir;
 
-std::optional<fs::path> find_chromium() {
-  const char* path = std::getenv("PATH");
-  std::string dirs = path ? path : "/usr/bin:/bin";
-  std::size_t start = 0;
-  while (start <= dirs.size()) {
-    const auto end = std::min(dirs.find(':', start), dirs.size());
-    for (const auto* name : {"chromium", "chromium-browser"}) {
-      const auto candidate = fs::path(dirs.substr(start, end - start)) / name;
-      std::error_code ec;
-      if (fs::is_regular_file(candidate, ec) && access(candidate.c_str(), X_OK) == 0) return candidate;
-    }
-    start = end + 1;
-  }
-  return std::nullopt;
-}
-
-std::vector<std::string> chromium_args(const fs::path& chromium, const fs::path& profile) {
-  return {chromium.string(), "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
-          "--disable-extensions", "--user-data-dir=" + profile.string(), "--virtual-time-budget=3000"};
-}
-
-std::optional<long> body_attribute(const std::string& dom, const std::string& name) {
-  const std::regex body_tag("<body[^>]*>");
-  std::smatch tag;
-  if (!std::regex_search(dom, tag, body_tag)) return std::nullopt;
-  const std::regex attribute(name + "=\"([0-9]+)\"");
-  std::smatch value;
-  const std::string t = tag.str();
-  if (!std::regex_search(t, value, attribute)) return std::nullopt;
-  return std::stol(value[1].str());
-}
 }  // namespace
 
 TEST_CASE("ugvwatch view --replay: headless Chromium shows the scan and a human marker", "[view][browser]") {

@@ -73,4 +73,7 @@ struct BrokerAddress {
 [[nodiscard]] Result<UdpDestination> parse_udp_destination(std::string_view text);
 [[nodiscard]] Result<BrokerAddress> parse_broker_url(std::string_view text);
 
+// Whether a numeric address is the host's own loopback (127.0.0.0/8, ::1); a name is not.
+[[nodiscard]] bool is_loopback(const HostPort& endpoint);
+
 }  // namespace ugvwatch::config

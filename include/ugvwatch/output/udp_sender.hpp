@@ -42,6 +42,9 @@ struct UdpSenderOptions {
   std::string multicast_interface;  // name ("eth0") or IPv4 address of an interface; "" = the kernel's
   std::chrono::milliseconds resolve_retry_interval{5000};
   Resolver resolver;  // empty: resolve_with_getaddrinfo
+  // What a destination is called in the log lines of its delivery errors; "": they are counted
+  // only (an output whose receiver is absent as a rule, as the debug stream's viewer).
+  std::string log_name = "alarm destination";
 };
 
 struct DestinationStats {

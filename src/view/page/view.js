@@ -168,6 +168,8 @@ function showStatus(cycle) {
     stepButton.disabled = !paused;
     parts.push(paused ? "paused" : `replay ${cycle.replay.speed}×`);
     if (cycle.replay.ended) parts.push("end of recording");
+  } else {
+    parts.push("live");
   }
   statusText.textContent = parts.join(" · ");
   statusText.className = cycle.alarm ? "alarm" : "";
