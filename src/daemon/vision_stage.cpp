@@ -1,10 +1,32 @@
 #include "vision_stage.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "ugvwatch/vision/frame_size.hpp"
 
 namespace ugvwatch::daemon {
+
+// What a classified region keeps for the viewer: its windows moved from the region's pixels
+// into the frame's.
+VisionStage::RegionResult VisionStage::region_result(const vision::ClusterVision& result) {
+  VisionStage::RegionResult r{true,
+                              result.roi,
+                              result.visibility,
+                              result.p_camera,
+                              result.positive,
+                              result.decision.windows,
+                              result.decision.positive_windows};
+  r.shown_count = std::min(result.decision.kept_count, r.shown_windows.size());
+  for (std::size_t k = 0; k < r.shown_count; ++k) {
+    const auto& box = result.decision.kept[k].box;
+    r.shown_windows[k] = {result.roi.x + static_cast<int>(std::lround(box.x)),
+                          result.roi.y + static_cast<int>(std::lround(box.y)),
+                          static_cast<int>(std::lround(box.width)),
+                          static_cast<int>(std::lround(box.height))};
+  }
+  return r;
+}
 
 VisionStage::VisionStage(std::unique_ptr<vision::VisionDetector> detector, vision::CameraGeometry calibration,
                          int extra_threads)
@@ -44,13 +66,7 @@ void VisionStage::run_share(std::size_t slot) {
         continue;
       }
       active_->classify_region(frame_, result, workspaces_[slot]);
-      job_regions_[i] = {true,
-                         result.roi,
-                         result.visibility,
-                         result.p_camera,
-                         result.positive,
-                         result.decision.windows,
-                         result.decision.positive_windows};
+      job_regions_[i] = region_result(result);
       p_camera_[i] = result.p_camera;
     } catch (...) {
       std::lock_guard lock(mutex_);
@@ -128,8 +144,11 @@ void VisionStage::classify(const Frame& frame, std::span<const laser::LaserDetec
     regions_.resize(job_regions_.size());
     for (std::size_t i = 0; i < job_regions_.size(); ++i) {
       const auto& r = job_regions_[i];
-      regions_[i] = {r.classified, r.roi.x,  r.roi.y, r.roi.width, r.roi.height, r.positive, r.windows,
-                     r.positive_windows};
+      auto& out = regions_[i];
+      out = {r.classified, r.roi.x,    r.roi.y,   r.roi.width,
+             r.roi.height, r.positive, r.windows, r.positive_windows};
+      out.shown_windows = r.shown_windows;
+      out.shown_count = r.shown_count;
     }
   }
   // This scan's regions are what the next scan on the same frame can reuse (a swap: no copy, and

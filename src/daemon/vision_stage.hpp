@@ -18,6 +18,7 @@
 // alone (VisionDetector::classify_region), so this changes no output and no determinism.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -94,7 +95,10 @@ class VisionStage final : public pipeline::CameraStage {
     bool positive = false;
     int windows = 0;
     int positive_windows = 0;
+    std::array<pipeline::CameraRegion::Box, pipeline::CameraRegion::kShownWindows> shown_windows{};
+    std::size_t shown_count = 0;
   };
+  static RegionResult region_result(const vision::ClusterVision& result);
   std::optional<FrameIdentity> known_frame_;
   std::vector<RegionResult> known_regions_;
   std::vector<RegionResult> job_regions_;  // slot i written by whichever thread takes cluster i

@@ -1,7 +1,9 @@
 #include "ugvwatch/view/cycle_message.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <vector>
@@ -148,9 +150,16 @@ void cycle_message(const CycleMessageInput& in, std::string& out) {
     if (!r.classified) continue;
     if (!first) out += ',';
     first = false;
-    fmt::format_to(std::back_inserter(out),
-                   R"({{"cluster":{},"x":{},"y":{},"w":{},"h":{},"positive":{},"windows":{},"positive_windows":{}}})", i,
-                   r.x, r.y, r.width, r.height, r.positive ? "true" : "false", r.windows, r.positive_windows);
+    fmt::format_to(
+        std::back_inserter(out),
+        R"({{"cluster":{},"x":{},"y":{},"w":{},"h":{},"positive":{},"windows":{},"positive_windows":{},)"
+        R"("shown_windows":[)",
+        i, r.x, r.y, r.width, r.height, r.positive ? "true" : "false", r.windows, r.positive_windows);
+    for (std::size_t k = 0; k < std::min(r.shown_count, r.shown_windows.size()); ++k) {
+      const auto& b = r.shown_windows[k];
+      fmt::format_to(std::back_inserter(out), "{}[{},{},{},{}]", k ? "," : "", b.x, b.y, b.width, b.height);
+    }
+    out += "]}";
   }
   out += R"(],"replay":)";
   if (in.replay) {

@@ -94,11 +94,20 @@ RoiDecision AdaptiveRoiClassifier::classify(const cv::Mat& region, double px_per
     const cv::Rect centred((level->cols - grid.width) / 2, (level->rows - grid.height) / 2, grid.width,
                            grid.height);
     classifier_.score_windows((*level)(centred), stride, ws.blocks, ws.scores);
+    // A window of this level, back in the region's pixels.
+    const float to_region_x = static_cast<float>(region.cols) / static_cast<float>(level->cols);
+    const float to_region_y = static_cast<float>(region.rows) / static_cast<float>(level->rows);
     for (const auto& w : ws.scores) {
       const double p = classifier_.probability(w.score);
       max_p = std::max(max_p, p);
       min_p = std::min(min_p, p);
-      if (w.score > 0.0) ++decision.positive_windows;
+      if (w.score <= 0.0) continue;
+      ++decision.positive_windows;
+      decision.keep({cv::Rect2f(static_cast<float>(centred.x + w.top_left.x) * to_region_x,
+                                static_cast<float>(centred.y + w.top_left.y) * to_region_y,
+                                static_cast<float>(hog_window_size.width) * to_region_x,
+                                static_cast<float>(hog_window_size.height) * to_region_y),
+                     w.score});
     }
     decision.windows += static_cast<int>(ws.scores.size());
     ++decision.levels;
@@ -112,6 +121,17 @@ RoiDecision AdaptiveRoiClassifier::classify(const cv::Mat& region, double px_per
   decision.positive = decision.positive_windows > decision.threshold;
   decision.probability = decision.positive ? max_p : min_p;
   return decision;
+}
+
+void RoiDecision::keep(const PositiveWindow& window) {
+  if (kept_count < kept.size()) {
+    kept[kept_count++] = window;
+    return;
+  }
+  auto* weakest =
+      std::min_element(kept.begin(), kept.end(),
+                       [](const PositiveWindow& a, const PositiveWindow& b) { return a.score < b.score; });
+  if (window.score > weakest->score) *weakest = window;
 }
 
 RoiDecision classify_fixed_window(const HogClassifier& classifier, const cv::Mat& region, RoiWorkspace& ws) {
@@ -128,6 +148,9 @@ RoiDecision classify_fixed_window(const HogClassifier& classifier, const cv::Mat
   decision.levels = 1;
   decision.positive = score > 0.0;
   decision.positive_windows = decision.positive ? 1 : 0;
+  if (decision.positive)
+    decision.keep(
+        {cv::Rect2f(0.0F, 0.0F, static_cast<float>(region.cols), static_cast<float>(region.rows)), score});
   decision.threshold = 0;
   decision.probability = classifier.probability(score);
   return decision;

@@ -3,6 +3,7 @@
 // frames, runs the vision module on the clusters the camera sees and fuses → UDP datagrams.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <mutex>
 
 #include "camera_scene.hpp"
 #include "daemon_rig.hpp"
@@ -60,10 +61,40 @@ TEST_CASE("daemon: laser and simulated camera, paired, classified and fused into
         },
         std::move(callbacks));
   };
+  // What a viewer is shown of the camera's regions (docs/view.md): the strongest positive windows,
+  // inside their region.
+  struct Regions {
+    std::size_t classified = 0;
+    std::size_t windows_shown = 0;
+    std::size_t shown_not_as_counted = 0;  // shown_count is not min(positive_windows, 8)
+    std::size_t outside = 0;               // a shown window not within its region
+  } regions;
+  std::mutex regions_mutex;
+  options.cycle_observer = [&](const daemon::ObservedCycle& observed) {
+    std::lock_guard lock(regions_mutex);
+    for (const auto& r : observed.cycle.regions) {
+      if (!r.classified) continue;
+      ++regions.classified;
+      if (r.shown_count !=
+          std::min<std::size_t>(static_cast<std::size_t>(r.positive_windows), r.kShownWindows))
+        ++regions.shown_not_as_counted;
+      for (std::size_t k = 0; k < r.shown_count; ++k) {
+        const auto& b = r.shown_windows[k];
+        ++regions.windows_shown;
+        if (b.x < r.x - 1 || b.y < r.y - 1 || b.x + b.width > r.x + r.width + 1 ||
+            b.y + b.height > r.y + r.height + 1)
+          ++regions.outside;
+      }
+    }
+  };
   testing::DaemonThread daemon(options, config);
   daemon.start();
   const auto messages = alarms.collect(6s);
   CHECK(daemon.stop() == 0);
+  CHECK(regions.classified > 20);
+  CHECK(regions.windows_shown > 0);
+  CHECK(regions.shown_not_as_counted == 0);
+  CHECK(regions.outside == 0);
 
   std::size_t heartbeats_ok = 0, in_view = 0, in_view_with_camera = 0, camera_positive = 0, humans_with_camera = 0;
   for (const auto& m : messages) {

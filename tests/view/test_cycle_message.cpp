@@ -33,6 +33,9 @@ TEST_CASE("cycle message carries the scan points, clusters, humans, zone and reg
   detections[0].cluster.points = {{4.99, 0.04}, {4.99, 0.02}};
   std::vector<ugvwatch::pipeline::CameraRegion> regions(1);
   regions[0] = {true, 300, 100, 64, 128, true, 12, 9};
+  regions[0].shown_windows[0] = {302, 101, 64, 128};
+  regions[0].shown_windows[1] = {306, 99, 70, 140};
+  regions[0].shown_count = 2;
   ugvwatch::Frame frame;
   frame.seq = 7;
   frame.width = 752;
@@ -103,6 +106,7 @@ TEST_CASE("cycle message carries the scan points, clusters, humans, zone and reg
   CHECK(m["regions"][0]["cluster"] == 0);
   CHECK(m["regions"][0]["w"] == 64);
   CHECK(m["regions"][0]["positive_windows"] == 9);
+  CHECK(m["regions"][0]["shown_windows"] == json::parse("[[302,101,64,128],[306,99,70,140]]"));
   CHECK(m["replay"]["paused"] == true);
   CHECK(m["replay"]["speed"].get<double>() == 0.5);
 }

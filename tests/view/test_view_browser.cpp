@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <regex>
+#include <thread>
 
 #include "chromium.hpp"
 #include "support/child_process.hpp"
@@ -118,6 +119,89 @@ TEST_CASE("ugvwatch view --replay: headless Chromium shows the scan and a human 
   }
   CHECK(scan_pixels > 400);
   CHECK(marker_pixels > 20);
+
+  kill(viewer.pid(), SIGTERM);
+  CHECK(viewer.finish(20s) == 0);
+}
+
+TEST_CASE("ugvwatch view --replay with camera frames: the page draws the frame and the positive windows",
+          "[view][browser][camera]") {
+  // Cost: a 20 s recording with 10 fps composited frames (about 4 s), the steps, one Chromium run.
+  const auto chromium = find_chromium();
+  if (!chromium) {
+    WARN("chromium not found on PATH: the browser test is skipped (tools/install-deps installs it)");
+    return;
+  }
+  TempDir dir;
+  const auto recording = dir.path() / "rec";
+  {
+    ChildProcess sim({UGVWATCH_CLI_PATH, "sim", "--write-recording", recording.string(), "--seconds", "20",
+                      "--scene", "outdoor_moving", "--seed", "3", "--camera-fps", "10"});
+    REQUIRE(sim.finish(120s) == 0);
+  }
+  ChildProcess viewer(
+      {UGVWATCH_CLI_PATH, "view", "--replay", recording.string(), "--bind", "127.0.0.1:0", "--paused"});
+  REQUIRE(viewer.wait_for_stdout("/\n", 20s));
+  std::smatch url;
+  const std::string out = viewer.out();
+  REQUIRE(std::regex_search(out, url, std::regex("view: (http://127\\.0\\.0\\.1:([0-9]+)/)\n")));
+  const auto port = static_cast<std::uint16_t>(std::stoi(url[2].str()));
+
+  // One step is one cycle; an image, when one is due, follows its cycle. Steps quickly until a
+  // cycle shows positive windows, then slowly (an image is due after 200 ms) until such a cycle
+  // comes with the image of its own frame: what the page, loaded then, must draw.
+  std::size_t shown_windows = 0;
+  {
+    ugvwatch::testing::WsClient ws(port);
+    REQUIRE(ws.open());
+    std::int64_t image_frame = -1;
+    bool slow = false;
+    for (int step = 0; step < 400 && shown_windows == 0; ++step) {
+      if (slow) std::this_thread::sleep_for(250ms);
+      REQUIRE(ws.write("step"));
+      nlohmann::json cycle;
+      while (true) {
+        const auto m = ws.read();
+        REQUIRE(m);
+        auto j = nlohmann::json::parse(*m);
+        if (j["type"] == "image") {
+          image_frame = j["frame_seq"].get<std::int64_t>();
+          continue;
+        }
+        cycle = std::move(j);
+        break;
+      }
+      if (!cycle["frame"].is_object()) continue;
+      std::size_t windows = 0;
+      for (const auto& r : cycle["regions"]) windows += r["shown_windows"].size();
+      if (windows == 0) continue;
+      if (!slow) {
+        slow = true;
+        continue;
+      }
+      const auto frame = cycle["frame"]["seq"].get<std::int64_t>();
+      if (frame != image_frame) {
+        const auto m = ws.read();  // due: 250 ms since the last image, and a new frame
+        REQUIRE(m);
+        const auto image = nlohmann::json::parse(*m);
+        REQUIRE(image["type"] == "image");
+        image_frame = image["frame_seq"].get<std::int64_t>();
+      }
+      if (image_frame == frame) shown_windows = windows;
+    }
+  }
+  REQUIRE(shown_windows > 0);
+
+  auto browser = chromium_args(*chromium, dir.path() / "profile");
+  browser.push_back("--dump-dom");
+  browser.push_back(url[1].str());
+  ChildProcess browser_run(browser);
+  REQUIRE(browser_run.finish(60s) == 0);
+  const auto& dom = browser_run.out();
+  INFO("DOM: " << dom.substr(0, 600));
+  const auto windows = body_attribute(dom, "data-windows");
+  REQUIRE(windows);
+  CHECK(static_cast<std::size_t>(*windows) == shown_windows);
 
   kill(viewer.pid(), SIGTERM);
   CHECK(viewer.finish(20s) == 0);

@@ -31,7 +31,8 @@ TEST_CASE("view server serves the page, its script and its style", "[view][serve
   CHECK(page->result() == http::status::ok);
   CHECK(std::string(page->at(http::field::content_type)).starts_with("text/html"));
   // The contract's state attributes are on <body> from the start.
-  CHECK(page->body().find(R"(<body data-points="0" data-humans="0" data-seq="">)") != std::string::npos);
+  CHECK(page->body().find(R"(<body data-points="0" data-humans="0" data-seq="" data-windows="0">)") !=
+        std::string::npos);
 
   const auto script = t::http_request(server.port(), http::verb::get, "/view.js?v=1");
   REQUIRE(script);

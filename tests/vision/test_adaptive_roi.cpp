@@ -1,6 +1,9 @@
+#include <algorithm>
+#include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "ugvwatch/vision/adaptive_roi.hpp"
 #include "ugvwatch/vision/binomial_rule.hpp"
@@ -81,6 +84,49 @@ TEST_CASE("vision: the fixed method scores the whole region as one window", "[vi
   CHECK(d.windows == 1);
   CHECK(d.positive);
   CHECK(d.probability == Approx(1.0 / (1.0 + std::exp(-0.5))));
+}
+
+TEST_CASE("vision: the strongest positive windows are kept, in the region's pixels, for a viewer",
+          "[vision][adaptive]") {
+  const HogClassifier positive(constant_model(1.0));
+  const AdaptiveRoiClassifier adaptive(positive, AdaptiveParams{});
+  RoiWorkspace ws;
+  const cv::Size region(96, 192);
+  const RoiDecision d = adaptive.classify(noise_image(region), 64.0, 64.0, ws);
+  REQUIRE(d.positive_windows == 78);
+  REQUIRE(d.kept_count == RoiDecision::kKeptWindows);
+  for (std::size_t k = 0; k < d.kept_count; ++k) {
+    const auto& box = d.kept[k].box;
+    INFO("window " << k << ": " << box.x << ", " << box.y << ", " << box.width << " x " << box.height);
+    // A 64 x 128 window, or larger on a scaled-down level, and inside the region.
+    CHECK(box.width >= 63.9F);
+    CHECK(box.height >= 127.9F);
+    CHECK(box.width / box.height == Approx(0.5).epsilon(0.03));
+    CHECK(box.x >= 0.0F);
+    CHECK(box.y >= 0.0F);
+    CHECK(box.x + box.width <= static_cast<float>(region.width) + 0.5F);
+    CHECK(box.y + box.height <= static_cast<float>(region.height) + 0.5F);
+  }
+  // The whole region is the one window of the fixed method; nothing is kept of a negative region.
+  const RoiDecision fixed = classify_fixed_window(positive, noise_image({100, 199}), ws);
+  REQUIRE(fixed.kept_count == 1);
+  CHECK(fixed.kept[0].box == cv::Rect2f(0, 0, 100, 199));
+  const HogClassifier negative(constant_model(-1.0));
+  CHECK(AdaptiveRoiClassifier(negative, AdaptiveParams{})
+            .classify(noise_image(region), 64.0, 64.0, ws)
+            .kept_count == 0);
+}
+
+TEST_CASE("vision: of more positive windows than are kept, the weakest go", "[vision][adaptive]") {
+  RoiDecision d;
+  const std::array<double, 12> scores{0.3, 1.2, 0.1, 0.9, 2.0, 0.5, 0.05, 1.5, 0.7, 0.2, 1.1, 0.8};
+  for (std::size_t i = 0; i < scores.size(); ++i)
+    d.keep({cv::Rect2f(static_cast<float>(i), 0, 64, 128), scores[i]});
+  REQUIRE(d.kept_count == RoiDecision::kKeptWindows);
+  std::vector<double> kept;
+  for (std::size_t k = 0; k < d.kept_count; ++k) kept.push_back(d.kept[k].score);
+  std::sort(kept.begin(), kept.end());
+  CHECK(kept == std::vector<double>{0.5, 0.7, 0.8, 0.9, 1.1, 1.2, 1.5, 2.0});
 }
 
 TEST_CASE("vision: adaptive parameters out of range are refused by name", "[vision][adaptive]") {

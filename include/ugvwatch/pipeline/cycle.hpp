@@ -1,6 +1,7 @@
 // What one processing cycle (one laser scan, with or without its camera frame) produces.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -36,6 +37,17 @@ struct CameraRegion {
   bool positive = false;     // the vision module's class for the region
   int windows = 0;           // detection windows evaluated in it
   int positive_windows = 0;  // of which the SVM called positive
+  // The strongest of those (at most kShownWindows), in frame pixels.
+  static constexpr std::size_t kShownWindows = 8;
+  struct Box {
+    int x = 0;
+    int y = 0;
+    int width = 0;
+    int height = 0;
+    friend bool operator==(const Box&, const Box&) = default;
+  };
+  std::array<Box, kShownWindows> shown_windows{};
+  std::size_t shown_count = 0;
 };
 
 struct CycleResult {

@@ -2,7 +2,9 @@
 // the fixed single-window method it is compared with (section 7.3).
 #pragma once
 
+#include <array>
 #include <opencv2/core/mat.hpp>
+#include <opencv2/core/types.hpp>
 #include <vector>
 
 #include "ugvwatch/vision/hog_classifier.hpp"
@@ -21,7 +23,17 @@ struct AdaptiveParams {
 // Throws std::invalid_argument naming the parameter out of range.
 void validate(const AdaptiveParams& params);
 
+// A detection window the SVM called positive, in the pixels of the region image.
+struct PositiveWindow {
+  cv::Rect2f box;
+  double score = 0.0;
+};
+
 struct RoiDecision {
+  // The strongest positive windows are kept for a viewer (docs/view.md); a fixed number, so that
+  // no cycle allocates for them.
+  static constexpr std::size_t kKeptWindows = 8;
+
   bool evaluated = false;  // false: no window fitted (the region is smaller than one window)
   bool positive = false;
   double probability = 0.0;  // P_out: max of the window probabilities if positive, else their min
@@ -29,6 +41,11 @@ struct RoiDecision {
   int positive_windows = 0;  // windows with SVM score > 0
   int threshold = 0;         // k_thr
   int levels = 0;            // pyramid levels scanned
+  std::array<PositiveWindow, kKeptWindows> kept{};  // the strongest positives, in no order
+  std::size_t kept_count = 0;
+
+  // Keeps `window` if there is room, or if it is stronger than the weakest kept.
+  void keep(const PositiveWindow& window);
 };
 
 // Scratch memory of one thread; reused between calls so that steady operation does not allocate.

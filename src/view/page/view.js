@@ -133,19 +133,29 @@ function drawCamera(cycle) {
   if (!image) {
     ctx.fillStyle = "#44505c";
     ctx.fillText("no camera frame", 10, 20);
+    document.body.dataset.windows = "0";
     return;
   }
   const scale = cameraCanvas.width / image.width;
   const height = Math.round(image.height * scale);
   if (cameraCanvas.height !== height) cameraCanvas.height = height;
   ctx.drawImage(image.bitmap, 0, 0, cameraCanvas.width, height);
+  let windows = 0;
   for (const r of (cycle && cycle.regions) || []) {
+    // The strongest windows the SVM called positive, thin, under the region's outline.
+    ctx.strokeStyle = "#f2d45c";
+    ctx.lineWidth = 1;
+    for (const [x, y, w, h] of r.shown_windows || []) {
+      ctx.strokeRect(x * scale, y * scale, w * scale, h * scale);
+      ++windows;
+    }
     ctx.strokeStyle = r.positive ? "#4fd18b" : "#c07020";
     ctx.lineWidth = r.positive ? 2 : 1;
     ctx.strokeRect(r.x * scale, r.y * scale, r.w * scale, r.h * scale);
     ctx.fillStyle = ctx.strokeStyle;
     ctx.fillText(`${r.positive_windows}/${r.windows}`, r.x * scale + 2, r.y * scale + 11);
   }
+  document.body.dataset.windows = String(windows);
 }
 
 function showHumans(cycle) {
