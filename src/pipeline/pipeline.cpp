@@ -15,6 +15,8 @@ namespace {
 constexpr auto kIdleWait = std::chrono::milliseconds(100);
 constexpr std::int64_t kSheddingReportNs = 1'000'000'000;
 constexpr std::size_t kReplayLookahead = 4;
+// A UTM-30LX-EW's full scan; other scanners' fewer steps fit, more grow the storage once.
+constexpr std::size_t kScanSteps = 1081;
 
 // Preallocates every slot's buffers, so that no copy into the queue allocates after start.
 template <typename T, typename Prepare>
@@ -48,11 +50,14 @@ Pipeline::Pipeline(PipelineOptions options, std::unique_ptr<laser::LaserDetector
       alarm_confirmation_(options.alarm_confirmation),
       latencies_ms_(kLatencyWindow, 0.0) {
   prepare_slots(scans_, [](Scan& s) {
-    s.ranges_mm.reserve(1081);
-    s.intensities.reserve(1081);
+    s.ranges_mm.reserve(kScanSteps);
+    s.intensities.reserve(kScanSteps);
   });
   const auto frame_bytes = static_cast<std::size_t>(options.frame_width) * static_cast<std::size_t>(options.frame_height);
   prepare_slots(frames_, [&](Frame& f) { f.pixels.reserve(frame_bytes); });
+  // The synchronizer gives each slot other storage back for the scan or frame it takes: as much
+  // as it can ever hold at once (every queued scan, its frame buffer), ready now.
+  sync_.preallocate(options.scan_queue, kScanSteps, camera_ ? options.sync.max_frames : 0, frame_bytes);
   std::fill(latencies_ms_.begin(), latencies_ms_.end(), std::nan(""));
 }
 

@@ -167,13 +167,24 @@ class QuietReceiver {
   std::thread thread_;
 };
 
-// 1000 laser-only cycles after warm-up, counted; `extra` adds configuration overrides.
-void check_no_allocations(std::vector<std::string> extra = {}) {
+// 1000 laser-only cycles after warm-up, counted; `extra` adds configuration overrides. With
+// `stall`, the pipeline thread stops once for that long in the middle of the count, so that the
+// scans pile up into a backlog deeper than any of the warm-up, and then drains it.
+void check_no_allocations(std::vector<std::string> extra = {},
+                          std::chrono::milliseconds stall = std::chrono::milliseconds(0)) {
   testing::SimProcess sensor({}, 90);
   QuietReceiver alarms;
   extra.push_back("alarm.send_empty=true");
   auto config = testing::daemon_config(sensor.port(), alarms.port(), extra);
   testing::DaemonThread daemon({}, config);
+  std::atomic<bool> stall_now{false};
+  std::atomic<bool> stalled{false};
+  daemon.daemon().set_before_cycle_hook([&] {
+    if (stall_now.exchange(false)) {
+      std::this_thread::sleep_for(stall);
+      stalled = true;
+    }
+  });
   // A backtrace loads its unwinder once, allocating: not inside the measurement.
   std::array<void*, 4> warm{};
   ::backtrace(warm.data(), static_cast<int>(warm.size()));
@@ -188,9 +199,12 @@ void check_no_allocations(std::vector<std::string> extra = {}) {
   const auto datagrams_before = alarms.datagrams();
   g_armed = true;
   const auto until = std::chrono::steady_clock::now() + 60s;
-  while (daemon.daemon().cycles() < first + 1000 && std::chrono::steady_clock::now() < until)
+  while (daemon.daemon().cycles() < first + 1000 && std::chrono::steady_clock::now() < until) {
+    if (stall.count() > 0 && !stalled && daemon.daemon().cycles() > first + 300) stall_now = true;
     std::this_thread::sleep_for(50ms);
+  }
   g_armed = false;
+  if (stall.count() > 0) CHECK(stalled);
   const auto cycles = daemon.daemon().cycles() - first;
   const auto datagrams = alarms.datagrams() - datagrams_before;
   CHECK(daemon.stop() == 0);
@@ -206,6 +220,13 @@ void check_no_allocations(std::vector<std::string> extra = {}) {
 TEST_CASE("daemon: 1000 laser-only cycles after warm-up allocate nothing, on any thread",
           "[daemon][memory]") {
   check_no_allocations();
+}
+
+TEST_CASE("daemon: a backlog deeper than the warm-up's, met first under the count, allocates nothing either",
+          "[daemon][memory]") {
+  // 600 ms: 24 scans pile up at 40 Hz; warm-up's deepest backlog was a scan or two. Each is taken
+  // out of the queue into the synchronizer, which pays the queue's slot with storage of its own.
+  check_no_allocations({}, std::chrono::milliseconds(600));
 }
 
 TEST_CASE("daemon: a model that reads the clusters' context allocates nothing per cycle either",

@@ -50,6 +50,12 @@ class ScanFrameSynchronizer {
  public:
   explicit ScanFrameSynchronizer(SyncOptions options);
 
+  // Storage for `scans` waiting scans of `steps` readings and `frames` buffered frames of
+  // `frame_bytes` pixels, made now: the storage handed back by push_scan/push_frame then already
+  // has room for a whole scan or frame, however deep a backlog is met first after start (a first
+  // use would otherwise allocate there, on a cycle, docs/design.md "Memory").
+  void preallocate(std::size_t scans, std::size_t steps, std::size_t frames, std::size_t frame_bytes);
+
   // Takes the contents of `scan` (swapped out; `scan` gets recycled storage back).
   void push_scan(Scan& scan, std::int64_t now_ns);
   // Takes the contents of `frame` likewise. Frames must come in stamp order.
