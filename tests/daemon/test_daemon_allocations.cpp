@@ -217,15 +217,11 @@ void check_no_allocations(std::vector<std::string> extra = {},
 
 }  // namespace
 
-TEST_CASE("daemon: 1000 laser-only cycles after warm-up allocate nothing, on any thread",
+TEST_CASE("daemon: 1000 laser-only cycles after warm-up allocate nothing on any thread, a deeper backlog included",
           "[daemon][memory]") {
-  check_no_allocations();
-}
-
-TEST_CASE("daemon: a backlog deeper than the warm-up's, met first under the count, allocates nothing either",
-          "[daemon][memory]") {
-  // 600 ms: 24 scans pile up at 40 Hz; warm-up's deepest backlog was a scan or two. Each is taken
-  // out of the queue into the synchronizer, which pays the queue's slot with storage of its own.
+  // Among them the pipeline thread stops once for 600 ms: 24 scans pile up at 40 Hz, where the
+  // warm-up's deepest backlog was a scan or two. Each is taken out of the queue into the
+  // synchronizer, which pays the queue's slot with storage of its own.
   check_no_allocations({}, std::chrono::milliseconds(600));
 }
 
