@@ -6,6 +6,7 @@
 // Cost: the certificates (openssl, under a second), three broker runs and TLS handshakes: 2-4 s.
 #include <catch2/catch.hpp>
 
+#include "client_fixture.hpp"
 #include "mqtt_collector.hpp"
 #include "support/mosquitto_broker.hpp"
 #include "support/test_certificates.hpp"
@@ -18,27 +19,17 @@ using namespace std::chrono_literals;
 namespace {
 
 mqtt::MqttOutputOptions tls_client(std::uint16_t port, const std::string& ca_file) {
-  mqtt::MqttOutputOptions o;
-  o.broker.host = "127.0.0.1";
-  o.broker.port = port;
+  auto o = testing::mqtt_client_options(port, "tls1");
   o.broker.tls = true;
   o.broker.ca_file = ca_file;
-  o.broker.keepalive_s = 5;
-  o.node = "tls1";
-  o.backoff_min = 20ms;
-  o.backoff_max = 200ms;
   return o;
-}
-
-std::string detection(std::uint64_t seq) {
-  return R"({"v":1,"type":"detection","node":"tls1","seq":)" + std::to_string(seq) +
-         R"(,"stamp_ns":1,"sent_ns":2,"fusion":"mean","alarm":false,"humans":[]})";
 }
 
 // Offers 20 detections and waits for all of them at the plain listener's subscriber.
 void deliver_through(mqtt::MqttOutput& client, testing::MqttCollector& subscriber) {
   REQUIRE(testing::wait_for([&] { return client.status().connected; }, 10s));
-  for (std::uint64_t i = 0; i < 20; ++i) client.offer(output::DocumentKind::detection, detection(i));
+  for (std::uint64_t i = 0; i < 20; ++i)
+    client.offer(output::DocumentKind::detection, testing::detection_document("tls1", i));
   CHECK(
       subscriber.wait_for([](const auto& m) { return testing::seqs_on(m, "/detection").size() >= 20; }, 10s));
 }
@@ -86,7 +77,8 @@ TEST_CASE(
   CHECK(status.reason.find("mqtts://127.0.0.1:" + std::to_string(broker.tls_port())) != std::string::npos);
   CHECK(status.reason.find("TLS error") != std::string::npos);
   CHECK(status.reason.find("mqtt.ca_file") != std::string::npos);
-  for (std::uint64_t i = 0; i < 10; ++i) client->offer(output::DocumentKind::detection, detection(i));
+  for (std::uint64_t i = 0; i < 10; ++i)
+    client->offer(output::DocumentKind::detection, testing::detection_document("tls1", i));
   std::this_thread::sleep_for(300ms);
   CHECK(testing::seqs_on(subscriber.messages(), "/detection").empty());
   client->stop();

@@ -26,32 +26,61 @@ using ugvwatch::testing::chromium_args;
 using ugvwatch::testing::find_chromium;
 using ugvwatch::testing::TempDir;
 
+// Chromium, or a warning that the test is skipped without it.
+std::optional<fs::path> chromium_or_skip() {
+  auto chromium = find_chromium();
+  if (!chromium)
+    WARN("chromium not found on PATH: the browser test is skipped (tools/install-deps installs it)");
+  return chromium;
+}
+
+// A 20 s simulated recording of the outdoor scene under `dir`, with `extra` flags of `ugvwatch sim`.
+fs::path write_recording(const TempDir& dir, const std::vector<std::string>& extra) {
+  const auto recording = dir.path() / "rec";
+  std::vector<std::string> argv{UGVWATCH_CLI_PATH, "sim", "--write-recording", recording.string(),
+                                "--seconds",       "20",  "--scene",           "outdoor_moving",
+                                "--seed",          "3"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  ChildProcess sim(argv);
+  REQUIRE(sim.finish(120s) == 0);
+  return recording;
+}
+
+// `ugvwatch view --replay REC --paused` on a free loopback port, serving: the test steps it, one
+// scan per step, so that what the page is to show is known, whatever the speed of the machine.
+class PausedViewer {
+ public:
+  explicit PausedViewer(const fs::path& recording)
+      : process_({UGVWATCH_CLI_PATH, "view", "--replay", recording.string(), "--bind", "127.0.0.1:0",
+                  "--paused"}) {
+    REQUIRE(process_.wait_for_stdout("/\n", 20s));
+    std::smatch match;
+    const std::string out = process_.out();
+    REQUIRE(std::regex_search(out, match, std::regex("view: (http://127\\.0\\.0\\.1:([0-9]+)/)\n")));
+    url_ = match[1].str();
+    port_ = static_cast<std::uint16_t>(std::stoi(match[2].str()));
+  }
+  [[nodiscard]] const std::string& url() const { return url_; }
+  [[nodiscard]] std::uint16_t port() const { return port_; }
+  int stop() {
+    kill(process_.pid(), SIGTERM);
+    return process_.finish(20s);
+  }
+
+ private:
+  ChildProcess process_;
+  std::string url_;
+  std::uint16_t port_ = 0;
+};
+
 }  // namespace
 
 TEST_CASE("ugvwatch view --replay: headless Chromium shows the scan and a human marker", "[view][browser]") {
-  const auto chromium = find_chromium();
-  if (!chromium) {
-    WARN("chromium not found on PATH: the browser test is skipped (tools/install-deps installs it)");
-    return;
-  }
+  const auto chromium = chromium_or_skip();
+  if (!chromium) return;
   TempDir dir;
-  const auto recording = dir.path() / "rec";
-  {
-    ChildProcess sim({UGVWATCH_CLI_PATH, "sim", "--write-recording", recording.string(), "--seconds", "20",
-                      "--scene", "outdoor_moving", "--seed", "3"});
-    REQUIRE(sim.finish(60s) == 0);
-  }
-
-  // Started paused: the test steps it, one scan per step, so that what the page is to show is
-  // known, whatever the speed of the machine.
-  ChildProcess viewer(
-      {UGVWATCH_CLI_PATH, "view", "--replay", recording.string(), "--bind", "127.0.0.1:0", "--paused"});
-  REQUIRE(viewer.wait_for_stdout("/\n", 20s));
-  std::smatch url;
-  const std::regex printed("view: (http://127\\.0\\.0\\.1:([0-9]+)/)\n");
-  const std::string out = viewer.out();
-  REQUIRE(std::regex_search(out, url, printed));
-  const auto port = static_cast<std::uint16_t>(std::stoi(url[2].str()));
+  PausedViewer viewer(write_recording(dir, {}));
+  const auto port = viewer.port();
 
   // Steps until a cycle with a detection datagram, then on until a later one with a human: the
   // page, loaded then, must show that last cycle.
@@ -87,7 +116,7 @@ TEST_CASE("ugvwatch view --replay: headless Chromium shows the scan and a human 
   browser.push_back("--window-size=1100,800");
   browser.push_back("--dump-dom");
   browser.push_back("--screenshot=" + png.string());
-  browser.push_back(url[1].str());
+  browser.push_back(viewer.url());
   ChildProcess browser_run(browser);
   REQUIRE(browser_run.finish(60s) == 0);
   const auto& dom = browser_run.out();
@@ -119,33 +148,17 @@ TEST_CASE("ugvwatch view --replay: headless Chromium shows the scan and a human 
   }
   CHECK(scan_pixels > 400);
   CHECK(marker_pixels > 20);
-
-  kill(viewer.pid(), SIGTERM);
-  CHECK(viewer.finish(20s) == 0);
+  CHECK(viewer.stop() == 0);
 }
 
 TEST_CASE("ugvwatch view --replay with camera frames: the page draws the frame and the positive windows",
           "[view][browser][camera]") {
   // Cost: a 20 s recording with 10 fps composited frames (about 4 s), the steps, one Chromium run.
-  const auto chromium = find_chromium();
-  if (!chromium) {
-    WARN("chromium not found on PATH: the browser test is skipped (tools/install-deps installs it)");
-    return;
-  }
+  const auto chromium = chromium_or_skip();
+  if (!chromium) return;
   TempDir dir;
-  const auto recording = dir.path() / "rec";
-  {
-    ChildProcess sim({UGVWATCH_CLI_PATH, "sim", "--write-recording", recording.string(), "--seconds", "20",
-                      "--scene", "outdoor_moving", "--seed", "3", "--camera-fps", "10"});
-    REQUIRE(sim.finish(120s) == 0);
-  }
-  ChildProcess viewer(
-      {UGVWATCH_CLI_PATH, "view", "--replay", recording.string(), "--bind", "127.0.0.1:0", "--paused"});
-  REQUIRE(viewer.wait_for_stdout("/\n", 20s));
-  std::smatch url;
-  const std::string out = viewer.out();
-  REQUIRE(std::regex_search(out, url, std::regex("view: (http://127\\.0\\.0\\.1:([0-9]+)/)\n")));
-  const auto port = static_cast<std::uint16_t>(std::stoi(url[2].str()));
+  PausedViewer viewer(write_recording(dir, {"--camera-fps", "10"}));
+  const auto port = viewer.port();
 
   // One step is one cycle; an image, when one is due, follows its cycle. Steps quickly until a
   // cycle shows positive windows, then slowly (an image is due after 200 ms) until such a cycle
@@ -194,7 +207,7 @@ TEST_CASE("ugvwatch view --replay with camera frames: the page draws the frame a
 
   auto browser = chromium_args(*chromium, dir.path() / "profile");
   browser.push_back("--dump-dom");
-  browser.push_back(url[1].str());
+  browser.push_back(viewer.url());
   ChildProcess browser_run(browser);
   REQUIRE(browser_run.finish(60s) == 0);
   const auto& dom = browser_run.out();
@@ -202,7 +215,5 @@ TEST_CASE("ugvwatch view --replay with camera frames: the page draws the frame a
   const auto windows = body_attribute(dom, "data-windows");
   REQUIRE(windows);
   CHECK(static_cast<std::size_t>(*windows) == shown_windows);
-
-  kill(viewer.pid(), SIGTERM);
-  CHECK(viewer.finish(20s) == 0);
+  CHECK(viewer.stop() == 0);
 }
