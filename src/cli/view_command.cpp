@@ -89,6 +89,12 @@ class CycleRelay {
 
 // A running daemon: its debug stream's datagrams, checked and handed to the page as they come.
 int run_live(const Options& o, const view::ViewServerOptions& server_options) {
+  if (!o.config.file.empty() || !o.config.overrides.empty()) {
+    // The daemon's own configuration decides what it streams; a viewer's would change nothing.
+    std::cerr << "ugvwatch view: --config and --set go with --replay; a running daemon streams what its own "
+                 "configuration says\n";
+    return 2;
+  }
   auto bind = output::parse_bind_address(o.stream);
   if (!bind) {
     std::cerr << "ugvwatch view: --stream: " << bind.error().message << "\n";

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <random>
 
-namespace ugvwatch::laser::test {
+namespace ugvwatch::laser::testing {
 
 class Random {
  public:
@@ -24,4 +24,4 @@ class Random {
   std::mt19937_64 engine_;
 };
 
-}  // namespace ugvwatch::laser::test
+}  // namespace ugvwatch::laser::testing

@@ -10,7 +10,7 @@
 
 #include "ugvwatch/scan.hpp"
 
-namespace ugvwatch::laser::test {
+namespace ugvwatch::laser::testing {
 
 inline constexpr double kDeg = std::numbers::pi / 180.0;
 inline constexpr std::uint32_t kNoEcho = 1;  // a SCIP error code (< 23)
@@ -126,4 +126,4 @@ inline std::pair<int, int> add_person(Scene& scene, double range_m, double beari
   return {a, b};
 }
 
-}  // namespace ugvwatch::laser::test
+}  // namespace ugvwatch::laser::testing

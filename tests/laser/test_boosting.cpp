@@ -17,7 +17,7 @@ struct BoostingData {
 // Uniform points in the unit square labelled by `rule`.
 template <typename Rule>
 BoostingData make_data(std::size_t n, std::uint64_t seed, Rule rule) {
-  test::Random rng(seed);
+  ugvwatch::laser::testing::Random rng(seed);
   BoostingData d;
   for (std::size_t i = 0; i < n; ++i) {
     const double row[2] = {rng.uniform(), rng.uniform()};
@@ -86,7 +86,7 @@ TEST_CASE("laser: two-split trees learn an XOR that stumps cannot", "[laser][boo
 }
 
 TEST_CASE("laser: weak learners read only the features they split on", "[laser][boosting]") {
-  test::Random rng(5);
+  ugvwatch::laser::testing::Random rng(5);
   FeatureMatrix x(4);
   std::vector<int> y;
   for (int i = 0; i < 500; ++i) {
@@ -151,7 +151,7 @@ TEST_CASE("laser: the laid-out forest scores exactly as its trees do, one row or
   const auto h = train_real_adaboost(d.x, d.y, params);
   REQUIRE(h.learners().size() == 40);
 
-  test::Random rng(5);
+  ugvwatch::laser::testing::Random rng(5);
   std::vector<double> rows;
   constexpr std::size_t kRows = 37;
   for (std::size_t i = 0; i < 2 * kRows; ++i) rows.push_back(rng.uniform(-0.2, 1.2));

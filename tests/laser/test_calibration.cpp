@@ -11,7 +11,7 @@ TEST_CASE("laser: Platt scaling recovers the sigmoid the labels were drawn from"
   // 50000 scores uniform in [-4, 4]; the maximum-likelihood estimates then have standard errors of
   // about 0.013 (A) and 0.016 (B) (inverse Fisher information), so 0.07 is about five of them.
   for (const auto& [a, b] : {std::pair{-1.5, 0.4}, std::pair{-2.0, 0.0}, std::pair{-0.7, -1.0}}) {
-    test::Random rng(11);
+    ugvwatch::laser::testing::Random rng(11);
     std::vector<double> scores;
     std::vector<int> labels;
     for (int i = 0; i < 50000; ++i) {

@@ -10,7 +10,7 @@
 
 using namespace ugvwatch;
 using namespace ugvwatch::laser;
-using namespace ugvwatch::laser::test;
+using namespace ugvwatch::laser::testing;
 using ugvwatch::testing::TempDir;
 
 namespace {

@@ -8,7 +8,7 @@
 
 using namespace ugvwatch;
 using namespace ugvwatch::laser;
-using namespace ugvwatch::laser::test;
+using namespace ugvwatch::laser::testing;
 
 namespace {
 

@@ -13,7 +13,7 @@ using Catch::Matchers::Contains;
 namespace {
 
 Model trained_model() {
-  test::Random rng(21);
+  ugvwatch::laser::testing::Random rng(21);
   FeatureMatrix x(63);
   std::vector<int> y;
   std::vector<double> row(63);

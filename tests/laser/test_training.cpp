@@ -17,7 +17,7 @@ struct TrainingData {
   std::vector<int> y;
 };
 TrainingData gaussian_classes(std::size_t n, std::uint64_t seed, double separation) {
-  test::Random rng(seed);
+  ugvwatch::laser::testing::Random rng(seed);
   TrainingData d;
   std::vector<double> row(13);
   for (std::size_t i = 0; i < n; ++i) {

@@ -5,7 +5,7 @@
 #include <iterator>
 #include <stdexcept>
 
-namespace ugvwatch::replay::test {
+namespace ugvwatch::replay::testing {
 
 namespace fs = std::filesystem;
 
@@ -112,4 +112,4 @@ std::vector<std::byte> spec_record(std::uint8_t type, std::uint8_t flags, std::u
   return out;
 }
 
-}  // namespace ugvwatch::replay::test
+}  // namespace ugvwatch::replay::testing

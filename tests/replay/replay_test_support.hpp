@@ -17,7 +17,7 @@
 #include "ugvwatch/replay/manifest.hpp"
 #include "ugvwatch/replay/recording_writer.hpp"
 
-namespace ugvwatch::replay::test {
+namespace ugvwatch::replay::testing {
 
 using ugvwatch::testing::TempDir;
 
@@ -49,4 +49,4 @@ std::vector<std::byte> spec_file_header(std::uint16_t version, std::uint16_t kin
 std::vector<std::byte> spec_record(std::uint8_t type, std::uint8_t flags, std::uint16_t reserved,
                                    std::int64_t host_ns, std::span<const std::byte> payload);
 
-}  // namespace ugvwatch::replay::test
+}  // namespace ugvwatch::replay::testing

@@ -5,7 +5,7 @@
 #include "ugvwatch/replay/recording_writer.hpp"
 
 using namespace ugvwatch::replay;
-using namespace ugvwatch::replay::test;
+using namespace ugvwatch::replay::testing;
 
 TEST_CASE("replay: reference CRC-32 is the standard one", "[replay][layout]") {
   // The check value of CRC-32/ISO-HDLC, the CRC of zlib, PNG and Python's zlib.crc32.

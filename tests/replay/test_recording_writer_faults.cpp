@@ -19,7 +19,7 @@
 #include "ugvwatch/replay/recording_writer.hpp"
 
 using namespace ugvwatch::replay;
-using namespace ugvwatch::replay::test;
+using namespace ugvwatch::replay::testing;
 namespace fs = std::filesystem;
 
 namespace {

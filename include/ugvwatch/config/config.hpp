@@ -191,8 +191,8 @@ struct MqttSettings {
 // The daemon's debug stream for `ugvwatch view` (docs/view.md, "A running daemon"): what each cycle
 // saw and decided, and small camera images, as UDP datagrams to a loopback port.
 struct ViewSettings {
-  std::string
-      stream;  // "" = off; a loopback "HOST:PORT" (127.0.0.0/8 or [::1]), where `ugvwatch view` listens
+  // "" = off; a loopback "HOST:PORT" (127.0.0.0/8 or [::1]), where `ugvwatch view` listens.
+  std::string stream;
   double image_hz = 5.0;  // camera images a second at most, 0 = none
   int image_width = 320;  // images wider than this are scaled down to it
   friend bool operator==(const ViewSettings&, const ViewSettings&) = default;
