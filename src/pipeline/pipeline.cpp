@@ -55,9 +55,9 @@ Pipeline::Pipeline(PipelineOptions options, std::unique_ptr<laser::LaserDetector
   });
   const auto frame_bytes = static_cast<std::size_t>(options.frame_width) * static_cast<std::size_t>(options.frame_height);
   prepare_slots(frames_, [&](Frame& f) { f.pixels.reserve(frame_bytes); });
-  // The synchronizer gives each slot other storage back for the scan or frame it takes: as much
-  // as it can ever hold at once (every queued scan, its frame buffer), ready now.
-  sync_.preallocate(options.scan_queue, kScanSteps, camera_ ? options.sync.max_frames : 0, frame_bytes);
+  // The synchronizer gives each slot other storage back for the scan it takes: for as many scans
+  // as it can ever hold at once (every queued one), ready now.
+  sync_.preallocate_scans(options.scan_queue, kScanSteps);
   std::fill(latencies_ms_.begin(), latencies_ms_.end(), std::nan(""));
 }
 

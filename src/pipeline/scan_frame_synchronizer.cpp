@@ -16,8 +16,7 @@ void make_room(Ring& ring) {
 ScanFrameSynchronizer::ScanFrameSynchronizer(SyncOptions options)
     : options_(options), scans_(16), frames_(std::max<std::size_t>(options.max_frames, 1)) {}
 
-void ScanFrameSynchronizer::preallocate(std::size_t scans, std::size_t steps, std::size_t frames,
-                                        std::size_t frame_bytes) {
+void ScanFrameSynchronizer::preallocate_scans(std::size_t scans, std::size_t steps) {
   if (scans_.capacity() < scans + 1) scans_.set_capacity(scans + 1);
   spare_scans_.reserve(scans + 1);
   while (spare_scans_.size() < scans) {
@@ -25,9 +24,6 @@ void ScanFrameSynchronizer::preallocate(std::size_t scans, std::size_t steps, st
     spare.ranges_mm.reserve(steps);
     spare.intensities.reserve(steps);
   }
-  if (frames_.capacity() < frames + 1) frames_.set_capacity(frames + 1);
-  spare_frames_.reserve(frames + 1);
-  while (spare_frames_.size() < frames) spare_frames_.emplace_back().pixels.reserve(frame_bytes);
 }
 
 void ScanFrameSynchronizer::push_scan(Scan& scan, std::int64_t now_ns) {

@@ -195,12 +195,10 @@ TEST_CASE("sync: contents are swapped, not copied, and storage is recycled", "[p
   CHECK(next.ranges_mm.data() == data);
 }
 
-TEST_CASE(
-    "sync: preallocated, every scan and frame taken is paid with storage that holds a whole one, at any "
-    "depth",
-    "[pipeline][sync]") {
+TEST_CASE("sync: preallocated, every scan taken is paid with storage for a whole one, at any depth",
+          "[pipeline][sync]") {
   ScanFrameSynchronizer sync(options());
-  sync.preallocate(16, 1081, 8, 752 * 480);
+  sync.preallocate_scans(16, 1081);
   // A backlog of 16 scans at once, deeper than any before: each slot gets back room for 1081.
   for (std::uint64_t i = 0; i < 16; ++i) {
     Scan slot = scan_at(static_cast<std::int64_t>(i) * 25 * ms, i);
@@ -210,10 +208,4 @@ TEST_CASE(
     CHECK(slot.intensities.capacity() >= 1081);
   }
   CHECK(sync.waiting_scans() == 16);
-  for (std::uint64_t i = 0; i < 8; ++i) {
-    Frame slot = frame_at(static_cast<std::int64_t>(i) * 33 * ms, i);
-    sync.push_frame(slot);
-    INFO("frame " << i);
-    CHECK(slot.pixels.capacity() >= 752u * 480u);
-  }
 }

@@ -176,6 +176,7 @@ TEST_CASE("debug stream: with no viewer listening, publishing neither waits nor 
   }
   // The kernel reports the closed port back (ICMP), and that is all: counted.
   std::this_thread::sleep_for(50ms);
+  cycle.frame = nullptr;  // the loop's frames are gone
   stream->publish({cycle, detection, std::nullopt, false});
   const auto s = stream->stats();
   CHECK(s.send_errors > 0);

@@ -50,11 +50,11 @@ class ScanFrameSynchronizer {
  public:
   explicit ScanFrameSynchronizer(SyncOptions options);
 
-  // Storage for `scans` waiting scans of `steps` readings and `frames` buffered frames of
-  // `frame_bytes` pixels, made now: the storage handed back by push_scan/push_frame then already
-  // has room for a whole scan or frame, however deep a backlog is met first after start (a first
-  // use would otherwise allocate there, on a cycle, docs/design.md "Memory").
-  void preallocate(std::size_t scans, std::size_t steps, std::size_t frames, std::size_t frame_bytes);
+  // Storage for `scans` waiting scans of `steps` readings, made now: the storage push_scan hands
+  // back then already has room for a whole scan, however deep a backlog is met first after start
+  // (a first use would otherwise allocate there, on a cycle: docs/design.md, "Memory"). Frames are
+  // not made ahead: at a camera's full size they would double the frame queue's memory.
+  void preallocate_scans(std::size_t scans, std::size_t steps);
 
   // Takes the contents of `scan` (swapped out; `scan` gets recycled storage back).
   void push_scan(Scan& scan, std::int64_t now_ns);
