@@ -15,7 +15,7 @@ LaserDetector::LaserDetector(LaserClassifier classifier, SegmentationParams segm
     auto& e = extractors_.emplace_back();
     if (const auto* model = std::get_if<Model>(&m)) {
       e.emplace(model->feature_set(), model->used_features());
-      feature_width_ = std::max(feature_width_, e->size());
+      features_.resize(std::max(features_.size(), e->size()));
       context_ = context_ || uses_context(model->feature_set());
     }
   };
@@ -48,8 +48,6 @@ void LaserDetector::detect(const Scan& scan, std::vector<LaserDetection>& out) {
       d.cluster.points.reserve(prepared_beams_);
     });
     contexts_.reserve(most);
-    features_.resize(most * feature_width_);
-    boosted_.resize(most);
   }
   // The context needs every cluster of the scan, so it is computed once for all of them (and for
   // all boosted members of an ensemble that read it).
@@ -94,21 +92,17 @@ void LaserDetector::score(const Scan& scan, MemberClassifier& model, std::size_t
 
 void LaserDetector::score_boosted(const Model& model, FeatureExtractor& extractor,
                                   std::vector<LaserDetection>& out) {
-  // All of the scan's feature rows first, then each tree over all of them (BoostedClassifier).
-  const std::size_t width = extractor.size();
+  const auto features = std::span(features_).first(extractor.size());
   const bool context = uses_context(extractor.feature_set());
   for (std::size_t i = 0; i < out.size(); ++i) {
-    const auto row = std::span(features_).subspan(i * width, width);
+    auto& d = out[i];
     if (context) {
-      extractor.compute(out[i].cluster, contexts_[i], row);
+      extractor.compute(d.cluster, contexts_[i], features);
     } else {
-      extractor.compute(out[i].cluster, row);
+      extractor.compute(d.cluster, features);
     }
-  }
-  model.classifier().score_rows(features_, width, out.size(), boosted_);
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    out[i].score = boosted_[i];
-    out[i].probability = model.platt().probability(out[i].score);
+    d.score = model.score(features);
+    d.probability = model.platt().probability(d.score);
   }
 }
 
