@@ -108,9 +108,28 @@ void VisionStage::worker(std::size_t slot) {
 
 void VisionStage::classify(const Frame& frame, std::span<const laser::LaserDetection> detections,
                            std::span<std::optional<double>> p_camera) {
+  run(frame, detections, p_camera, nullptr);
+}
+
+void VisionStage::classify_alongside(const Frame& frame, std::span<const laser::LaserDetection> detections,
+                                     std::span<std::optional<double>> p_camera,
+                                     const std::function<void()>& alongside) {
+  run(frame, detections, p_camera, &alongside);
+}
+
+void VisionStage::run(const Frame& frame, std::span<const laser::LaserDetection> detections,
+                      std::span<std::optional<double>> p_camera, const std::function<void()>* alongside) {
   regions_.clear();
-  active_ = detector_for(cv::Size(frame.width, frame.height));
-  if (active_ == nullptr) return;  // a refused size: no P_camera, the cycle is laser-only
+  try {
+    active_ = detector_for(cv::Size(frame.width, frame.height));
+  } catch (...) {
+    if (alongside != nullptr) (*alongside)();
+    throw;
+  }
+  if (active_ == nullptr) {  // a refused size: no P_camera, the cycle is laser-only
+    if (alongside != nullptr) (*alongside)();
+    return;
+  }
   // A view of the frame's pixels: no copy.
   frame_ = cv::Mat(frame.height, frame.width, CV_8UC1, const_cast<std::uint8_t*>(frame.pixels.data()),
                    static_cast<std::size_t>(frame.stride));
@@ -121,7 +140,8 @@ void VisionStage::classify(const Frame& frame, std::span<const laser::LaserDetec
   if (known_frame_ != identity) known_regions_.clear();
   known_frame_ = identity;
   job_regions_.assign(detections.size(), RegionResult{});
-  const bool parallel = !threads_.empty() && detections.size() > 1;
+  // With work of its own to do first, the calling thread leaves even a single cluster to a helper.
+  const bool parallel = !threads_.empty() && detections.size() > (alongside != nullptr ? 0 : 1);
   if (parallel) {
     {
       std::lock_guard lock(mutex_);
@@ -129,6 +149,15 @@ void VisionStage::classify(const Frame& frame, std::span<const laser::LaserDetec
       ++job_;
     }
     start_cv_.notify_all();
+  }
+  // The helpers hold views of this call's detections: whatever alongside() does, they are waited for.
+  std::exception_ptr alongside_error;
+  if (alongside != nullptr) {
+    try {
+      (*alongside)();
+    } catch (...) {
+      alongside_error = std::current_exception();
+    }
   }
   run_share(workspaces_.size() - 1);
   if (parallel) {
@@ -138,7 +167,8 @@ void VisionStage::classify(const Frame& frame, std::span<const laser::LaserDetec
   std::exception_ptr error;
   {
     std::lock_guard lock(mutex_);
-    error = std::exchange(error_, nullptr);
+    error = alongside_error ? alongside_error : std::exchange(error_, nullptr);
+    error_ = nullptr;
   }
   if (!error) {
     regions_.resize(job_regions_.size());

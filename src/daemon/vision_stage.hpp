@@ -47,6 +47,10 @@ class VisionStage final : public pipeline::CameraStage {
 
   void classify(const Frame& frame, std::span<const laser::LaserDetection> detections,
                 std::span<std::optional<double>> p_camera) override;
+  // The helpers start on the clusters while the calling thread runs `alongside`, then it joins them.
+  void classify_alongside(const Frame& frame, std::span<const laser::LaserDetection> detections,
+                          std::span<std::optional<double>> p_camera,
+                          const std::function<void()>& alongside) override;
 
   // The regions of the last classify(), for viewers (pipeline::CycleResult::regions).
   [[nodiscard]] std::span<const pipeline::CameraRegion> regions() const override { return regions_; }
@@ -55,6 +59,8 @@ class VisionStage final : public pipeline::CameraStage {
   [[nodiscard]] std::uint64_t regions_reused() const { return regions_reused_; }
 
  private:
+  void run(const Frame& frame, std::span<const laser::LaserDetection> detections,
+           std::span<std::optional<double>> p_camera, const std::function<void()>* alongside);
   void worker(std::size_t slot);
   void run_share(std::size_t slot);
   // The detector for frames of `size`, or nullptr when that size is refused.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <type_traits>
 #include <utility>
 
@@ -38,6 +39,11 @@ std::vector<LaserDetection> LaserDetector::detect(const Scan& scan) {
 }
 
 void LaserDetector::detect(const Scan& scan, std::vector<LaserDetection>& out) {
+  segment(scan, out);
+  classify(scan, out);
+}
+
+void LaserDetector::segment(const Scan& scan, std::vector<LaserDetection>& out) {
   segmenter_.segment(scan, clusters_);
   const auto beams = scan.ranges_mm.size();
   const auto most = max_clusters(beams, segmenter_.params().min_points);
@@ -49,13 +55,23 @@ void LaserDetector::detect(const Scan& scan, std::vector<LaserDetection>& out) {
     });
     contexts_.reserve(most);
   }
-  // The context needs every cluster of the scan, so it is computed once for all of them (and for
-  // all boosted members of an ensemble that read it).
-  if (context_) compute_context_features(scan, clusters_, contexts_);
   resize_keeping_storage(out, clusters_.size(), spare_detections_);
   // A copy into storage made for the largest cluster: no allocation (a swap would move the
   // segmenter's storage here and leave it to grow again).
-  for (std::size_t i = 0; i < clusters_.size(); ++i) out[i].cluster = clusters_[i];
+  for (std::size_t i = 0; i < clusters_.size(); ++i) {
+    out[i].cluster = clusters_[i];
+    out[i].score = 0.0;
+    out[i].probability = 0.0;
+  }
+}
+
+void LaserDetector::classify(const Scan& scan, std::vector<LaserDetection>& out) {
+  if (out.size() != clusters_.size())
+    throw std::logic_error("laser: classify() of detections that are not the last segment()'s");
+  // The context needs every cluster of the scan, so it is computed once for all of them (and for
+  // all boosted members of an ensemble that read it). It reads the segmenter's copy of the
+  // clusters, not `out`, whose clusters the camera stage may be reading meanwhile.
+  if (context_) compute_context_features(scan, clusters_, contexts_);
   if (auto* model = std::get_if<Model>(&classifier_)) {
     score_boosted(*model, *extractors_[0], out);
   } else if (auto* cnn = std::get_if<CnnModel>(&classifier_)) {
@@ -68,7 +84,7 @@ void LaserDetector::detect(const Scan& scan, std::vector<LaserDetection>& out) {
     auto& members = std::get<Ensemble>(classifier_).members;
     mixed_.assign(out.size(), 0.0);
     for (std::size_t m = 0; m < members.size(); ++m) {
-      score(scan, members[m].classifier, m, out);
+      score_member(scan, members[m].classifier, m, out);
       for (std::size_t i = 0; i < out.size(); ++i) mixed_[i] += members[m].weight * out[i].probability;
     }
     for (std::size_t i = 0; i < out.size(); ++i) {
@@ -79,8 +95,8 @@ void LaserDetector::detect(const Scan& scan, std::vector<LaserDetection>& out) {
   }
 }
 
-void LaserDetector::score(const Scan& scan, MemberClassifier& model, std::size_t member,
-                          std::vector<LaserDetection>& out) {
+void LaserDetector::score_member(const Scan& scan, MemberClassifier& model, std::size_t member,
+                                 std::vector<LaserDetection>& out) {
   if (auto* boosted = std::get_if<Model>(&model)) {
     score_boosted(*boosted, *extractors_[member], out);
   } else if (auto& cnn = std::get<CnnModel>(model); cnn.info().form == CutoutForm::cluster) {

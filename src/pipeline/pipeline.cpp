@@ -49,6 +49,7 @@ Pipeline::Pipeline(PipelineOptions options, std::unique_ptr<laser::LaserDetector
       laser_hysteresis_(options.laser_hysteresis),
       alarm_confirmation_(options.alarm_confirmation),
       latencies_ms_(kLatencyWindow, 0.0) {
+  score_laser_ = [this] { score_laser_alongside(); };
   prepare_slots(scans_, [](Scan& s) {
     s.ranges_mm.reserve(kScanSteps);
     s.intensities.reserve(kScanSteps);
@@ -326,22 +327,39 @@ void Pipeline::loop() {
   }
 }
 
-void Pipeline::run_camera_stage(const Frame& frame) {
+void Pipeline::run_camera_stage(const Scan& scan, const Frame& frame) {
+  scored_scan_ = &scan;
+  laser_scored_ = false;
+  laser_error_ = nullptr;
   // The camera stage's boundary: a failure there leaves this cycle laser-only (every P_camera
   // absent), counted in vision_errors and kept for the heartbeat's camera_reason.
   std::string what;
   try {
-    camera_->classify(frame, detections_, p_camera_);
-    return;
+    camera_->classify_alongside(frame, detections_, p_camera_, score_laser_);
   } catch (const std::exception& e) {
     what = e.what();
   } catch (...) {
     what = "unknown exception";
   }
+  scored_scan_ = nullptr;
+  // A stage that broke its word and never ran the laser's half leaves it to this thread.
+  if (!laser_scored_) laser_->classify(scan, detections_);
+  // The laser's failure is the cycle's, as when the camera is off.
+  if (laser_error_) std::rethrow_exception(std::exchange(laser_error_, nullptr));
+  if (what.empty()) return;
   p_camera_.assign(detections_.size(), std::nullopt);
   if (vision_errors_++ % 100 == 0) spdlog::error("camera stage failed, cycle run laser-only: {}", what);
   std::lock_guard lock(error_mutex_);
   last_vision_error_ = std::move(what);
+}
+
+void Pipeline::score_laser_alongside() {
+  laser_scored_ = true;
+  try {
+    laser_->classify(*scored_scan_, detections_);
+  } catch (...) {
+    laser_error_ = std::current_exception();
+  }
 }
 
 std::string Pipeline::last_vision_error() const {
@@ -350,7 +368,10 @@ std::string Pipeline::last_vision_error() const {
 }
 
 void Pipeline::process(const Scan& scan, const Frame* frame, bool skip_vision) {
-  laser_->detect(scan, detections_);
+  const bool camera_runs = frame != nullptr && camera_ != nullptr && !skip_vision;
+  // The clusters first; their scoring runs beside the camera stage when it runs (docs/design.md,
+  // "A cycle on two cores").
+  laser_->segment(scan, detections_);
   // As much room as the detector made for the most clusters a scan can have: no cycle allocates.
   if (p_camera_.capacity() < detections_.capacity()) p_camera_.reserve(detections_.capacity());
   if (result_.clusters.capacity() < detections_.capacity()) result_.clusters.reserve(detections_.capacity());
@@ -362,7 +383,11 @@ void Pipeline::process(const Scan& scan, const Frame* frame, bool skip_vision) {
   p_camera_.assign(detections_.size(), std::nullopt);
   result_.had_frame = frame != nullptr;
   result_.vision_skipped = skip_vision && frame != nullptr && camera_ != nullptr;
-  if (frame != nullptr && camera_ != nullptr && !skip_vision) run_camera_stage(*frame);
+  if (camera_runs) {
+    run_camera_stage(scan, *frame);
+  } else {
+    laser_->classify(scan, detections_);
+  }
   if (result_.vision_skipped) ++vision_shed_;
   if (frame != nullptr) ++paired_;
 
@@ -400,8 +425,7 @@ void Pipeline::process(const Scan& scan, const Frame* frame, bool skip_vision) {
   result_.scan = &scan;
   result_.frame = frame;
   result_.detections = detections_;
-  const bool camera_ran = frame != nullptr && camera_ != nullptr && !skip_vision;
-  result_.regions = camera_ran ? camera_->regions() : std::span<const CameraRegion>{};
+  result_.regions = camera_runs ? camera_->regions() : std::span<const CameraRegion>{};
   if (result_.regions.size() != detections_.size()) result_.regions = {};
   sink_.on_cycle(result_);
   result_.scan = nullptr;

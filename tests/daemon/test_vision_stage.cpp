@@ -1,19 +1,23 @@
 // The daemon's vision stage and OpenCV's process-wide state: the stage's helper threads are its
 // own, and building, running or destroying it leaves OpenCV's thread count as its owner set it.
-#include <catch2/catch.hpp>
-
+// Also its reuse of a frame's regions, and the laser's half of a cycle run beside it.
 #include <algorithm>
 #include <atomic>
+#include <catch2/catch.hpp>
+#include <functional>
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 #include <optional>
+#include <stdexcept>
+#include <thread>
+#include <vector>
 
 #include "ugvwatch/laser/cluster.hpp"
 #include "ugvwatch/vision/svm_model.hpp"
 #include "ugvwatch/vision/vision_detector.hpp"
-#include "vision_stage.hpp"
 #include "ugvwatch/wiring/vision_options.hpp"
+#include "vision_stage.hpp"
 
 using namespace ugvwatch;
 
@@ -122,4 +126,81 @@ TEST_CASE("vision stage: a frame paired with a second scan reuses the regions th
   stage.classify(frame, second, p);
   CHECK(p == expected(second));
   CHECK(stage.regions_reused() == 2);
+}
+
+TEST_CASE("vision stage: the laser's half runs beside it on the calling thread, once, and changes no result",
+          "[daemon][vision][threads]") {
+  const config::CalibrationSettings calibration;
+  const cv::Size size(752, 480);
+  const auto detector = [&] {
+    return std::make_unique<vision::VisionDetector>(
+        vision::CameraModel(calibration, size), vision::default_people_model(), wiring::vision_options({}));
+  };
+  daemon::VisionStage stage(detector(), calibration, 1);
+  daemon::VisionStage reference(detector(), calibration, 0);
+
+  Frame frame;
+  frame.seq = 3;
+  frame.width = size.width;
+  frame.height = size.height;
+  frame.stride = size.width;
+  frame.pixels.resize(static_cast<std::size_t>(size.area()));
+  cv::Mat pixels(size, CV_8UC1, frame.pixels.data());
+  cv::RNG rng(11);
+  rng.fill(pixels, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(pixels, pixels, {0, 0}, 1.5);
+
+  std::vector<laser::LaserDetection> detections;
+  for (const double x : {3.0, 4.5, 6.0, 8.0})
+    detections.push_back(
+        {laser::make_cluster({0, 1, 2}, {{x, -0.15}, {x - 0.05, 0.0}, {x, 0.15}}), 0.0, 0.0});
+  std::vector<std::optional<double>> expected(detections.size());
+  reference.classify(frame, detections, expected);
+  REQUIRE(std::all_of(expected.begin(), expected.end(), [](const auto& p) { return p.has_value(); }));
+
+  // What the laser's half does: it writes every detection's score and probability while the
+  // helper reads their clusters (ThreadSanitizer watches this).
+  int runs = 0;
+  std::thread::id ran_on;
+  const std::function<void()> score_laser = [&] {
+    ++runs;
+    ran_on = std::this_thread::get_id();
+    for (auto& d : detections) {
+      d.score = 2.0;
+      d.probability = 0.88;
+    }
+  };
+  std::vector<std::optional<double>> p(detections.size());
+  stage.classify_alongside(frame, detections, p, score_laser);
+  CHECK(runs == 1);
+  CHECK(ran_on == std::this_thread::get_id());
+  CHECK(p == expected);
+  CHECK(
+      std::all_of(detections.begin(), detections.end(), [](const auto& d) { return d.probability == 0.88; }));
+  CHECK(stage.regions().size() == detections.size());
+
+  SECTION("a scan without clusters still runs the laser's half") {
+    stage.classify_alongside(frame, {}, {}, score_laser);
+    CHECK(runs == 2);
+  }
+  SECTION("a frame of a size the stage refuses still runs the laser's half, and gives no P_camera") {
+    Frame odd = frame;
+    odd.width = 700;
+    odd.height = 400;
+    odd.stride = 700;
+    odd.pixels.assign(700 * 400, 128);
+    p.assign(detections.size(), std::nullopt);
+    stage.classify_alongside(odd, detections, p, score_laser);
+    CHECK(runs == 2);
+    CHECK(std::none_of(p.begin(), p.end(), [](const auto& v) { return v.has_value(); }));
+  }
+  SECTION("a laser's half that throws is rethrown once the helpers are done, and the stage goes on") {
+    const std::function<void()> failing = [] { throw std::runtime_error("the laser's half failed"); };
+    p.assign(detections.size(), std::nullopt);
+    CHECK_THROWS_WITH(stage.classify_alongside(frame, detections, p, failing), "the laser's half failed");
+    p.assign(detections.size(), std::nullopt);
+    stage.classify_alongside(frame, detections, p, score_laser);
+    CHECK(runs == 2);
+    CHECK(p == expected);
+  }
 }

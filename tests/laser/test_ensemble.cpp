@@ -78,3 +78,29 @@ TEST_CASE("Ensemble files a user may get wrong are refused, naming the line") {
   CHECK_THAT(refused(dir.write("junk.ens", "ugvwatch-laser-ensemble 1\nmembers 1 x\n")), Catch::Contains("junk.ens:2:"));
   CHECK_THAT(refused(dir.write("empty.txt", "")), Catch::Contains("not a laser model"));
 }
+
+TEST_CASE("The shipped ensemble scored in two halves, segment() then classify(), gives what detect() gives",
+          "[laser][detector]") {
+  const Scan scan = people_and_a_pole();
+  LaserDetector whole(load_classifier(kModels / "laser-ensemble.txt"));
+  LaserDetector halves(load_classifier(kModels / "laser-ensemble.txt"));
+  const auto expected = whole.detect(scan);
+  REQUIRE(expected.size() >= 3);
+
+  std::vector<LaserDetection> out;
+  halves.segment(scan, out);
+  REQUIRE(out.size() == expected.size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    CHECK(out[i].cluster.indices == expected[i].cluster.indices);
+    CHECK(out[i].probability == 0.0);  // nothing of the last scan's scores is left to read
+  }
+  halves.classify(scan, out);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    CHECK(out[i].score == expected[i].score);
+    CHECK(out[i].probability == expected[i].probability);
+  }
+
+  // Detections that are not the last segment()'s are refused, not scored as something else.
+  out.pop_back();
+  CHECK_THROWS_WITH(halves.classify(scan, out), Catch::Contains("not the last segment()'s"));
+}

@@ -29,13 +29,20 @@ class LaserDetector {
   [[nodiscard]] std::vector<LaserDetection> detect(const Scan& scan);
   // Same, reusing the storage of `out` (no allocation per scan after warm-up).
   void detect(const Scan& scan, std::vector<LaserDetection>& out);
+  // detect() in its two halves, for a caller that runs other work on the clusters in between
+  // (the camera stage, beside the scoring: docs/design.md, "A cycle on two cores"). segment()
+  // sets every detection's cluster, with score and probability 0; classify() sets score and
+  // probability of what the last segment() made, and reads the clusters only.
+  void segment(const Scan& scan, std::vector<LaserDetection>& out);
+  void classify(const Scan& scan, std::vector<LaserDetection>& out);
 
   [[nodiscard]] const LaserClassifier& classifier() const { return classifier_; }
   [[nodiscard]] const SegmentationParams& segmentation_params() const { return segmenter_.params(); }
 
  private:
   // Sets score and probability of every detection by one model; `member` picks its extractor.
-  void score(const Scan& scan, MemberClassifier& model, std::size_t member, std::vector<LaserDetection>& out);
+  void score_member(const Scan& scan, MemberClassifier& model, std::size_t member,
+                    std::vector<LaserDetection>& out);
   void score_boosted(const Model& model, FeatureExtractor& extractor, std::vector<LaserDetection>& out);
   void score_cluster_windows(const Scan& scan, CnnModel& model, std::vector<LaserDetection>& out);
   void score_point_windows(const Scan& scan, CnnModel& model, std::vector<LaserDetection>& out);

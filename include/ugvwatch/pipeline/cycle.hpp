@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <vector>
@@ -77,6 +78,16 @@ class CameraStage {
   // `p_camera` has one entry per detection, all nullopt on entry.
   virtual void classify(const Frame& frame, std::span<const laser::LaserDetection> detections,
                         std::span<std::optional<double>> p_camera) = 0;
+  // classify(), while `alongside` runs on the calling thread: the laser's scoring of the same
+  // detections, which writes only their score and probability, fields the camera half does not
+  // read (docs/design.md, "A cycle on two cores"). alongside() runs exactly once, also when the
+  // stage fails; it must not throw. This default runs the two one after the other.
+  virtual void classify_alongside(const Frame& frame, std::span<const laser::LaserDetection> detections,
+                                  std::span<std::optional<double>> p_camera,
+                                  const std::function<void()>& alongside) {
+    alongside();
+    classify(frame, detections, p_camera);
+  }
   // The regions of the last classify(), one per detection; empty if the stage does not tell.
   [[nodiscard]] virtual std::span<const CameraRegion> regions() const { return {}; }
 };

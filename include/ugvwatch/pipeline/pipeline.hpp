@@ -17,10 +17,11 @@
 #pragma once
 
 #include <atomic>
+#include <condition_variable>
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <memory>
-#include <condition_variable>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -28,16 +29,16 @@
 #include <vector>
 
 #include "ugvwatch/common/sensor_state.hpp"
+#include "ugvwatch/common/spsc_pool_queue.hpp"
 #include "ugvwatch/frame.hpp"
 #include "ugvwatch/fusion/fusion_rule.hpp"
 #include "ugvwatch/laser/laser_detector.hpp"
 #include "ugvwatch/pipeline/alarm_confirmation.hpp"
 #include "ugvwatch/pipeline/alarm_zone.hpp"
-#include "ugvwatch/pipeline/human_hysteresis.hpp"
 #include "ugvwatch/pipeline/cycle.hpp"
+#include "ugvwatch/pipeline/human_hysteresis.hpp"
 #include "ugvwatch/pipeline/scan_frame_synchronizer.hpp"
 #include "ugvwatch/pipeline/shed_policy.hpp"
-#include "ugvwatch/common/spsc_pool_queue.hpp"
 #include "ugvwatch/scan.hpp"
 
 namespace ugvwatch::pipeline {
@@ -147,7 +148,9 @@ class Pipeline {
   void drain(std::int64_t& now_ns);
   void shed();
   void process(const Scan& scan, const Frame* frame, bool skip_vision);
-  void run_camera_stage(const Frame& frame);
+  // Runs the camera stage with the laser's scoring of the cycle beside it; returns with both done.
+  void run_camera_stage(const Scan& scan, const Frame& frame);
+  void score_laser_alongside();
   void apply_pending_update();
   std::int64_t now_ns() const;
   void record_latency(std::int64_t ns);
@@ -181,6 +184,12 @@ class Pipeline {
   std::vector<SeenHuman> seen_humans_;  // this cycle's humans, for the hysteresis and the confirmation
   std::size_t backlog_left_ = 0;  // laser_only / drop_newest: scans of the current backlog
   std::function<void()> before_cycle_;
+  // The laser's half of a cycle, as the camera stage runs it beside its own (made once: no
+  // allocation per cycle), and what it leaves for process().
+  std::function<void()> score_laser_;
+  const Scan* scored_scan_ = nullptr;
+  bool laser_scored_ = false;
+  std::exception_ptr laser_error_;
 
   mutable std::mutex update_mutex_;
   std::optional<StageUpdate> pending_update_;  // guarded by update_mutex_
