@@ -15,4 +15,4 @@ ugvwatch_add_module(ugvwatch_camera
     dc1394/dc1394_backend.cpp
     v4l2/v4l2_backend.cpp
   PUBLIC_LIBS ugvwatch_common opencv_core
-  PRIVATE_LIBS PkgConfig::ARAVIS PkgConfig::DC1394 opencv_imgproc opencv_imgcodecs)
+  PRIVATE_LIBS PkgConfig::ARAVIS PkgConfig::DC1394 opencv_imgproc)

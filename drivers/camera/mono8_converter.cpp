@@ -3,8 +3,9 @@
 #include <fmt/format.h>
 
 #include <cstring>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "ugvwatch/common/grey_jpeg.hpp"
 
 namespace ugvwatch::camera {
 
@@ -106,25 +107,13 @@ Status Mono8Converter::convert(const SourceImage& in, Frame& out) {
 
   if (in.format == SourceFormat::mjpeg) {
     if (in.bytes.empty()) return error_message(std::string("MJPEG frame with no data"));
-    const cv::Mat encoded(1, static_cast<int>(in.bytes.size()), CV_8UC1,
-                          const_cast<std::uint8_t*>(in.bytes.data()));
-    // OpenCV leaves the target untouched when it cannot even read the header, so an old image
-    // would pass for the new one: start from an empty target (libjpeg allocates anyway).
-    decoded_.release();
-    try {
-      cv::imdecode(encoded, cv::IMREAD_GRAYSCALE, &decoded_);
-    } catch (const cv::Exception& e) {
-      return error_message(
-          fmt::format("MJPEG frame of {} bytes could not be decoded: {}", in.bytes.size(), e.what()));
+    // Straight into the frame: a JPEG that fails part-way is an error, so no half-decoded
+    // picture is passed on as the new one.
+    const auto decoded = decode_grey_jpeg(in.bytes, {in.width, in.height}, out.pixels.data(), width);
+    if (!decoded.ok()) {
+      return error_message(fmt::format("MJPEG frame of {} bytes could not be decoded: {}", in.bytes.size(),
+                                       decoded.error_text()));
     }
-    if (decoded_.empty())
-      return error_message(fmt::format("MJPEG frame of {} bytes could not be decoded", in.bytes.size()));
-    if (decoded_.cols != in.width || decoded_.rows != in.height) {
-      return error_message(fmt::format("MJPEG frame decodes to {}x{}, but the stream is {}x{}", decoded_.cols,
-                                       decoded_.rows, in.width, in.height));
-    }
-    for (std::size_t y = 0; y < height; ++y)
-      std::memcpy(out.pixels.data() + y * width, decoded_.ptr(static_cast<int>(y)), width);
     return {};
   }
 

@@ -24,7 +24,7 @@ add_executable(ugvwatch
 target_include_directories(ugvwatch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ugvwatch PRIVATE
   ugvwatch_output
-  ugvwatch_common ugvwatch_hokuyo ugvwatch_sim_sources ugvwatch_sim_camera ugvwatch_replay_laser ugvwatch_wiring ugvwatch_vision_synthesis ugvwatch_evaluation CLI11::CLI11 benchmark::benchmark ${bench_cases})
+  ugvwatch_common ugvwatch_hokuyo ugvwatch_sim_sources ugvwatch_sim_camera ugvwatch_replay_laser ugvwatch_wiring ugvwatch_vision_synthesis ugvwatch_vision_training ugvwatch_evaluation CLI11::CLI11 benchmark::benchmark ${bench_cases})
 target_link_libraries(ugvwatch PRIVATE ugvwatch_calibration ugvwatch_tracking_evaluation ugvwatch_daemon ugvwatch_view)
 ugvwatch_set_warnings(ugvwatch)
 # CLI11 is header-only and large; every subcommand file includes it.

@@ -13,7 +13,7 @@ add_custom_command(
 ugvwatch_add_module(ugvwatch_view_stream
   SOURCES cycle_message.cpp debug_stream.cpp
   PUBLIC_LIBS ugvwatch_pipeline ugvwatch_output
-  PRIVATE_LIBS spdlog::spdlog fmt::fmt opencv_imgcodecs opencv_imgproc)
+  PRIVATE_LIBS ugvwatch_common spdlog::spdlog fmt::fmt opencv_imgproc)
 
 # The viewer: the HTTP + WebSocket server with the page, and the replay's pacer.
 ugvwatch_add_module(ugvwatch_view

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <stdexcept>
 #include <vector>
+
+#include "ugvwatch/common/grey_jpeg.hpp"
 
 namespace ugvwatch::view {
 
@@ -210,10 +212,11 @@ std::string image_message(const Frame& frame, const ImageOptions& options) {
     cv::resize(pixels, small, cv::Size(options.max_width, std::max(1, static_cast<int>(frame.height * scale))), 0, 0,
                cv::INTER_AREA);
   }
-  std::vector<std::uint8_t> jpeg;
-  cv::imencode(".jpg", small, jpeg, {cv::IMWRITE_JPEG_QUALITY, options.jpeg_quality});
-  return fmt::format(R"({{"type":"image","frame_seq":{},"width":{},"height":{},"jpeg":"{}"}})", frame.seq, frame.width,
-                     frame.height, base64(jpeg.data(), jpeg.size()));
+  const auto jpeg =
+      encode_grey_jpeg(small.data, {small.cols, small.rows}, small.step[0], options.jpeg_quality);
+  if (!jpeg.ok()) throw std::invalid_argument("view: the frame cannot be shown: " + jpeg.error_text());
+  return fmt::format(R"({{"type":"image","frame_seq":{},"width":{},"height":{},"jpeg":"{}"}})", frame.seq,
+                     frame.width, frame.height, base64(jpeg->data(), jpeg->size()));
 }
 
 }  // namespace ugvwatch::view

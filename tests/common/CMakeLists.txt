@@ -1,4 +1,5 @@
-ugvwatch_test(test_common SOURCES test_escape.cpp test_repeat_limiter.cpp LIBS ugvwatch_common SEQUENTIAL)
+ugvwatch_test(test_common SOURCES test_escape.cpp test_repeat_limiter.cpp test_grey_jpeg.cpp
+  LIBS ugvwatch_common opencv_imgcodecs opencv_imgproc opencv_core SEQUENTIAL)
 
 # The layering of docs/design.md, checked on the sources (tools/check-layering).
 add_test(NAME "structure: drivers and detection modules include no configuration, drivers no detection"

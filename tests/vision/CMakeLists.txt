@@ -10,7 +10,7 @@ ugvwatch_test(test_vision
     test_vision_equivalence.cpp
     test_svm_training.cpp
     test_frame_size.cpp
-  LIBS ugvwatch_vision ugvwatch_vision_synthesis ugvwatch_wiring opencv_calib3d opencv_imgcodecs
+  LIBS ugvwatch_vision ugvwatch_vision_training ugvwatch_vision_synthesis ugvwatch_wiring opencv_calib3d opencv_imgcodecs
   TIMEOUT 300
   SEQUENTIAL)
 # The pedestrian sprites are cut out of OpenCV's sample video once and kept here.

@@ -55,7 +55,6 @@ class Mono8Converter {
   Status convert(const SourceImage& in, Frame& out);
 
  private:
-  cv::Mat decoded_;  // MJPEG decoding target, reused across frames of the same size
 };
 
 }  // namespace ugvwatch::camera
