@@ -18,6 +18,7 @@
 #include "ugvwatch/daemon/daemon.hpp"
 #include "ugvwatch/output/datagram_receiver.hpp"
 #include "ugvwatch/view/cycle_message.hpp"
+#include "ugvwatch/view/image_pacing.hpp"
 #include "ugvwatch/view/replay_pacer.hpp"
 #include "ugvwatch/view/stream_relay.hpp"
 #include "ugvwatch/view/view_server.hpp"
@@ -66,10 +67,7 @@ class CycleRelay {
     view::cycle_message(input, text_);
     server_.publish(view::MessageKind::cycle, text_);
     const Frame* frame = observed.cycle.frame;
-    const auto now = monotonic_ns();
-    if (frame != nullptr && frame->seq != last_frame_seq_ && now - last_image_ns_ >= kImageIntervalNs) {
-      last_frame_seq_ = frame->seq;
-      last_image_ns_ = now;
+    if (frame != nullptr && image_pacing_.take(frame->seq, monotonic_ns())) {
       try {
         server_.publish(view::MessageKind::image, view::image_message(*frame));
       } catch (const std::exception& e) {
@@ -83,8 +81,7 @@ class CycleRelay {
   view::ReplayPacer& pacer_;
   view::ZoneOutline zone_;
   std::string text_;
-  std::uint64_t last_frame_seq_ = ~std::uint64_t{0};
-  std::int64_t last_image_ns_ = 0;
+  view::ImagePacing image_pacing_{kImageIntervalNs};
 };
 
 // A running daemon: its debug stream's datagrams, checked and handed to the page as they come.

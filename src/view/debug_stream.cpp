@@ -30,10 +30,8 @@ output::Result<std::unique_ptr<DebugStream>> DebugStream::open(DebugStreamOption
 
 DebugStream::DebugStream(DebugStreamOptions options, std::unique_ptr<output::UdpSender> cycles,
                          std::unique_ptr<output::UdpSender> images)
-    : options_(std::move(options)),
-      image_interval_ns_(options_.image_hz > 0 ? static_cast<std::int64_t>(1e9 / options_.image_hz) : 0),
-      cycle_sender_(std::move(cycles)),
-      image_sender_(std::move(images)) {
+    : options_(std::move(options)), cycle_sender_(std::move(cycles)), image_sender_(std::move(images)) {
+  if (options_.image_hz > 0) image_pacing_.emplace(static_cast<std::int64_t>(1e9 / options_.image_hz));
   if (image_sender_) image_thread_ = std::thread([this] { run_images(); });
 }
 
@@ -49,7 +47,7 @@ DebugStream::~DebugStream() {
 void DebugStream::publish(const StreamedCycle& c) {
   cycle_message({c.cycle, c.detection, c.datagram_seq, c.tracking, options_.zone, std::nullopt}, text_);
   send_cycle(text_);
-  if (c.cycle.frame != nullptr && image_interval_ns_ > 0) offer_image(*c.cycle.frame);
+  if (c.cycle.frame != nullptr && image_pacing_) offer_image(*c.cycle.frame);
 }
 
 void DebugStream::send_cycle(const std::string& message) {
@@ -62,11 +60,7 @@ void DebugStream::send_cycle(const std::string& message) {
 }
 
 void DebugStream::offer_image(const Frame& frame) {
-  if (frame.empty() || frame.seq == last_frame_seq_) return;
-  const auto now = monotonic_ns();
-  if (last_image_ns_ != 0 && now - last_image_ns_ < image_interval_ns_) return;
-  last_frame_seq_ = frame.seq;
-  last_image_ns_ = now;
+  if (frame.empty() || !image_pacing_->take(frame.seq, monotonic_ns())) return;
   // The pipeline thread never waits here: with the image thread holding the lock, or busy with
   // the previous image, this one is skipped.
   std::unique_lock lock(mutex_, std::try_to_lock);

@@ -1,4 +1,4 @@
-ugvwatch_test(test_view SOURCES test_view_server.cpp test_replay_pacer.cpp test_cycle_message.cpp test_debug_stream.cpp
+ugvwatch_test(test_view SOURCES test_view_server.cpp test_replay_pacer.cpp test_cycle_message.cpp test_debug_stream.cpp test_image_pacing.cpp
   LIBS ugvwatch_view Boost::headers nlohmann_json::nlohmann_json opencv_imgcodecs TIMEOUT 60)
 
 # The page in a real browser against `ugvwatch view --replay`, and on a running daemon's debug

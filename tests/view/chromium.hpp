@@ -5,12 +5,15 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <regex>
 #include <string>
 #include <vector>
+
+#include "support/child_process.hpp"
 
 namespace ugvwatch::testing {
 
@@ -41,6 +44,23 @@ inline std::vector<std::string> chromium_args(const std::filesystem::path& chrom
           "--disable-extensions",
           "--user-data-dir=" + profile.string(),
           "--virtual-time-budget=3000"};
+}
+
+// The DOM of `url` as the page leaves it, from one headless run (`extra` flags added, e.g. a
+// screenshot); the exit status too, which a test requires to be 0.
+struct DumpedDom {
+  int exit_status = -1;
+  std::string dom;
+};
+inline DumpedDom dump_dom(const std::filesystem::path& chromium, const std::filesystem::path& profile,
+                          const std::string& url, const std::vector<std::string>& extra = {}) {
+  auto args = chromium_args(chromium, profile);
+  args.insert(args.end(), extra.begin(), extra.end());
+  args.push_back("--dump-dom");
+  args.push_back(url);
+  ChildProcess run(args);
+  const int status = run.finish(std::chrono::seconds(60));
+  return {status, run.out()};
 }
 
 inline std::optional<long> body_attribute(const std::string& dom, const std::string& name) {

@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using ugvwatch::testing::body_attribute;
 using ugvwatch::testing::ChildProcess;
-using ugvwatch::testing::chromium_args;
+using ugvwatch::testing::dump_dom;
 using ugvwatch::testing::find_chromium;
 using ugvwatch::testing::TempDir;
 
@@ -112,14 +112,10 @@ TEST_CASE("ugvwatch view --replay: headless Chromium shows the scan and a human 
 
   // One Chromium run gives both the page's own state and a screenshot of it.
   const auto png = dir.path() / "view.png";
-  auto browser = chromium_args(*chromium, dir.path() / "profile");
-  browser.push_back("--window-size=1100,800");
-  browser.push_back("--dump-dom");
-  browser.push_back("--screenshot=" + png.string());
-  browser.push_back(viewer.url());
-  ChildProcess browser_run(browser);
-  REQUIRE(browser_run.finish(60s) == 0);
-  const auto& dom = browser_run.out();
+  const auto dumped = dump_dom(*chromium, dir.path() / "profile", viewer.url(),
+                               {"--window-size=1100,800", "--screenshot=" + png.string()});
+  REQUIRE(dumped.exit_status == 0);
+  const auto& dom = dumped.dom;
   INFO("DOM: " << dom.substr(0, 600));
   const auto points = body_attribute(dom, "data-points");
   const auto humans = body_attribute(dom, "data-humans");
@@ -205,12 +201,9 @@ TEST_CASE("ugvwatch view --replay with camera frames: the page draws the frame a
   }
   REQUIRE(shown_windows > 0);
 
-  auto browser = chromium_args(*chromium, dir.path() / "profile");
-  browser.push_back("--dump-dom");
-  browser.push_back(viewer.url());
-  ChildProcess browser_run(browser);
-  REQUIRE(browser_run.finish(60s) == 0);
-  const auto& dom = browser_run.out();
+  const auto dumped = dump_dom(*chromium, dir.path() / "profile", viewer.url());
+  REQUIRE(dumped.exit_status == 0);
+  const auto& dom = dumped.dom;
   INFO("DOM: " << dom.substr(0, 600));
   const auto windows = body_attribute(dom, "data-windows");
   REQUIRE(windows);

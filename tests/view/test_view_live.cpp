@@ -93,12 +93,10 @@ TEST_CASE("ugvwatch view --stream: the page shows a running daemon's cycles, and
   CHECK(with_humans > 0);
 
   if (const auto chromium = ugvwatch::testing::find_chromium()) {
-    auto browser = ugvwatch::testing::chromium_args(*chromium, dir.path() / "profile");
-    browser.push_back("--dump-dom");
-    browser.push_back("http://127.0.0.1:" + std::to_string(page_port) + "/");
-    ChildProcess browser_run(browser);
-    REQUIRE(browser_run.finish(60s) == 0);
-    const auto& dom = browser_run.out();
+    const auto dumped = ugvwatch::testing::dump_dom(*chromium, dir.path() / "profile",
+                                                    "http://127.0.0.1:" + std::to_string(page_port) + "/");
+    REQUIRE(dumped.exit_status == 0);
+    const auto& dom = dumped.dom;
     INFO("DOM: " << dom.substr(0, 600));
     const auto points = ugvwatch::testing::body_attribute(dom, "data-points");
     const auto seq = ugvwatch::testing::body_attribute(dom, "data-seq");

@@ -24,6 +24,7 @@
 #include "ugvwatch/output/result.hpp"
 #include "ugvwatch/output/udp_sender.hpp"
 #include "ugvwatch/view/cycle_message.hpp"
+#include "ugvwatch/view/image_pacing.hpp"
 
 namespace ugvwatch::view {
 
@@ -75,12 +76,10 @@ class DebugStream {
   void run_images();
 
   DebugStreamOptions options_;
-  std::int64_t image_interval_ns_ = 0;  // 0: no images
   // Pipeline thread only.
+  std::optional<ImagePacing> image_pacing_;  // none: no images
   std::unique_ptr<output::UdpSender> cycle_sender_;
   std::string text_;
-  std::uint64_t last_frame_seq_ = ~std::uint64_t{0};
-  std::int64_t last_image_ns_ = 0;
 
   // The frame handed to the image thread, and whether it is waiting or being encoded.
   std::mutex mutex_;
