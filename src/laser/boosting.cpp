@@ -293,7 +293,46 @@ void WeakLearner::add_used_features(FeatureMask& mask) const {
   }
 }
 
-BoostedClassifier::BoostedClassifier(std::vector<WeakLearner> learners) : learners_(std::move(learners)) {}
+BoostedClassifier::BoostedClassifier(std::vector<WeakLearner> learners) : learners_(std::move(learners)) {
+  std::size_t total = 0;
+  for (const auto& learner : learners_) total += learner.nodes().size();
+  flat_.reserve(total);
+  roots_.reserve(learners_.size());
+  for (const auto& learner : learners_) {
+    const auto& nodes = learner.nodes();
+    roots_.push_back(static_cast<std::uint32_t>(flat_.size()));
+    // Preorder with an explicit stack: a node, its left subtree, then its right subtree, whose
+    // first node's index the split learns when it is reached.
+    struct Pending {
+      std::int32_t node;
+      std::int32_t parent;  // the flat split whose right child this is; -1 for the root and left children
+    };
+    std::vector<Pending> stack{{0, -1}};
+    while (!stack.empty()) {
+      const auto [index, parent] = stack.back();
+      stack.pop_back();
+      if (parent >= 0)
+        flat_[static_cast<std::size_t>(parent)].right = static_cast<std::int32_t>(flat_.size());
+      const TreeNode& node = nodes[static_cast<std::size_t>(index)];
+      const auto here = static_cast<std::int32_t>(flat_.size());
+      if (node.is_leaf()) {
+        flat_.push_back({node.value, -1, -1});
+        continue;
+      }
+      flat_.push_back({node.threshold, node.feature, -1});
+      stack.push_back({node.right, here});  // after the whole left subtree
+      stack.push_back({node.left, -1});     // next: directly after its parent
+    }
+  }
+}
+
+void BoostedClassifier::score_rows(std::span<const double> rows, std::size_t stride, std::size_t count,
+                                   std::span<double> out) const {
+  std::fill(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(count), 0.0);
+  for (const auto root : roots_) {
+    for (std::size_t r = 0; r < count; ++r) out[r] += walk(root, rows.data() + r * stride);
+  }
+}
 
 FeatureMask BoostedClassifier::used_features() const {
   FeatureMask mask;

@@ -16,7 +16,7 @@ LaserDetector::LaserDetector(LaserClassifier classifier, SegmentationParams segm
     auto& e = extractors_.emplace_back();
     if (const auto* model = std::get_if<Model>(&m)) {
       e.emplace(model->feature_set(), model->used_features());
-      features_.resize(std::max(features_.size(), e->size()));
+      feature_width_ = std::max(feature_width_, e->size());
       context_ = context_ || uses_context(model->feature_set());
     }
   };
@@ -54,6 +54,8 @@ void LaserDetector::segment(const Scan& scan, std::vector<LaserDetection>& out) 
       d.cluster.points.reserve(prepared_beams_);
     });
     contexts_.reserve(most);
+    features_.resize(most * feature_width_);
+    boosted_.resize(most);
   }
   resize_keeping_storage(out, clusters_.size(), spare_detections_);
   // A copy into storage made for the largest cluster: no allocation (a swap would move the
@@ -108,17 +110,21 @@ void LaserDetector::score_member(const Scan& scan, MemberClassifier& model, std:
 
 void LaserDetector::score_boosted(const Model& model, FeatureExtractor& extractor,
                                   std::vector<LaserDetection>& out) {
-  const auto features = std::span(features_).first(extractor.size());
+  // All of the scan's feature rows first, then each tree over all of them (BoostedClassifier).
+  const std::size_t width = extractor.size();
   const bool context = uses_context(extractor.feature_set());
   for (std::size_t i = 0; i < out.size(); ++i) {
-    auto& d = out[i];
+    const auto row = std::span(features_).subspan(i * width, width);
     if (context) {
-      extractor.compute(d.cluster, contexts_[i], features);
+      extractor.compute(out[i].cluster, contexts_[i], row);
     } else {
-      extractor.compute(d.cluster, features);
+      extractor.compute(out[i].cluster, row);
     }
-    d.score = model.score(features);
-    d.probability = model.platt().probability(d.score);
+  }
+  model.classifier().score_rows(features_, width, out.size(), boosted_);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    out[i].score = boosted_[i];
+    out[i].probability = model.platt().probability(out[i].score);
   }
 }
 

@@ -139,3 +139,35 @@ TEST_CASE("laser: bad training data is an error naming the problem", "[laser][bo
   p.splits_per_learner = 0;
   CHECK_THROWS_WITH(validate(p), Contains("splits_per_learner"));
 }
+
+TEST_CASE("laser: the laid-out forest scores exactly as its trees do, one row or a scan's rows at once",
+          "[laser][boosting]") {
+  // Deep, lopsided trees (best-first growth at 16 splits), trained on a rule with structure.
+  const auto d =
+      make_data(600, 11, [](double a, double b) { return std::sin(9 * a) * std::cos(7 * b) > 0.1; });
+  BoostingParams params;
+  params.rounds = 40;
+  params.splits_per_learner = 16;
+  const auto h = train_real_adaboost(d.x, d.y, params);
+  REQUIRE(h.learners().size() == 40);
+
+  ugvwatch::laser::testing::Random rng(5);
+  std::vector<double> rows;
+  constexpr std::size_t kRows = 37;
+  for (std::size_t i = 0; i < 2 * kRows; ++i) rows.push_back(rng.uniform(-0.2, 1.2));
+  std::vector<double> batch(kRows, -1.0);
+  h.score_rows(rows, 2, kRows, batch);
+  for (std::size_t r = 0; r < kRows; ++r) {
+    const std::span<const double> x(rows.data() + 2 * r, 2);
+    double by_trees = 0.0;  // the trees themselves, in the learners' order
+    for (const auto& learner : h.learners()) by_trees += learner.evaluate(x);
+    INFO("row " << r);
+    CHECK(h.score(x) == by_trees);  // the same bits, not only close
+    CHECK(batch[r] == by_trees);
+  }
+  // A copy scores alike, and equality is the trees'.
+  const BoostedClassifier copy = h;
+  CHECK(copy == h);
+  CHECK(copy.score(std::span<const double>(rows.data(), 2)) ==
+        h.score(std::span<const double>(rows.data(), 2)));
+}

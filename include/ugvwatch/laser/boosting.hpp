@@ -55,6 +55,12 @@ class WeakLearner {
 };
 
 // The strong classifier H(s) = sum_t h_t(s); sign(H) is the class.
+//
+// Scoring walks a copy of the trees laid out for it: every node of every tree in one array, each
+// tree in preorder (a split's left child is the next node), 16 bytes a node. The shipped model's
+// hundreds of trees then share cache lines instead of each living in an allocation of its own, and
+// score_rows() runs each tree over all of a scan's clusters while it is in cache. The sums are
+// taken in the learners' order either way, so both give the same bits as the trees themselves.
 class BoostedClassifier {
  public:
   BoostedClassifier() = default;
@@ -63,16 +69,38 @@ class BoostedClassifier {
   // features.size() must cover every used feature.
   [[nodiscard]] double score(std::span<const double> features) const {
     double sum = 0.0;
-    for (const auto& learner : learners_) sum += learner.evaluate(features);
+    for (const auto root : roots_) sum += walk(root, features.data());
     return sum;
   }
+  // score() of `count` rows of `stride` features each, the first at rows[0], into out[0..count).
+  void score_rows(std::span<const double> rows, std::size_t stride, std::size_t count,
+                  std::span<double> out) const;
+
   [[nodiscard]] const std::vector<WeakLearner>& learners() const { return learners_; }
   [[nodiscard]] FeatureMask used_features() const;
 
-  friend bool operator==(const BoostedClassifier&, const BoostedClassifier&) = default;
+  friend bool operator==(const BoostedClassifier& a, const BoostedClassifier& b) {
+    return a.learners_ == b.learners_;
+  }
 
  private:
+  // A split (feature >= 0): x[feature] <= value goes to the next node, else to `right`. A leaf
+  // (feature < 0) outputs `value`.
+  struct FlatNode {
+    double value;
+    std::int32_t feature;
+    std::int32_t right;
+  };
+  [[nodiscard]] double walk(std::uint32_t node, const double* features) const {
+    const FlatNode* n = &flat_[node];
+    while (n->feature >= 0)
+      n = features[n->feature] <= n->value ? n + 1 : &flat_[static_cast<std::size_t>(n->right)];
+    return n->value;
+  }
+
   std::vector<WeakLearner> learners_;
+  std::vector<FlatNode> flat_;
+  std::vector<std::uint32_t> roots_;  // of each learner, in flat_
 };
 
 struct BoostingParams {

@@ -56,7 +56,9 @@ class LaserDetector {
   std::vector<ClusterContext> contexts_;          // of clusters_, when the model's set reads the context
   std::vector<LaserDetection> spare_detections_;  // storage of detections a scan had fewer of
   std::size_t prepared_beams_ = 0;                // the scan size the storage was made for
-  std::vector<double> features_;
+  std::size_t feature_width_ = 0;                 // the widest boosted member's feature vector
+  std::vector<double> features_;                  // boosted: one row of feature_width_ or fewer per cluster
+  std::vector<double> boosted_;                   // boosted: the scores of those rows
   std::vector<float> windows_;      // cutouts of one scan, one after the other
   std::vector<float> outputs_;      // the network's outputs for them
   std::vector<std::size_t> owner_;  // point form: the cluster of each window
