@@ -171,14 +171,18 @@ void BM_ReplayThroughputCamera(benchmark::State& state) {
 }
 
 // As a user evaluates a recording: the shipped config/ugvwatch.toml as it is (its camera section
-// makes the replay read the recorded frames; the model path points at the shipped boosted laser
-// model in the source tree, where an installed daemon finds it under /usr/share), a 60 s gym_moving
-// recording with 30 fps frames, `ugvwatchd --replay DIR --replay-speed 0`. Wall time from building
-// the daemon to the end of the replay, startup included; warnings only, so that the log does not
-// mix with the figures.
+// makes the replay read the recorded frames), a 60 s gym_moving recording with 30 fps frames,
+// `ugvwatchd --replay DIR --replay-speed 0`. Argument 0: with the shipped boosted laser model
+// (`laser_model.path = "laser-model.txt"`, the replay goal's measure); 1: with the shipped default,
+// the ensemble of that model and the cutout network. Both from the source tree, where an
+// installed daemon finds them under /usr/share. Wall time from building the daemon to the end of
+// the replay, startup included; warnings only, so that the log does not mix with the figures.
 void BM_ReplayShippedConfigCamera(benchmark::State& state) {
   const auto& dir = recording(60, 30.0);
-  const std::vector<std::string> sets = {"laser_model.path=\"" + model_path() + "\""};
+  const bool ensemble = state.range(0) == 1;
+  const std::string model =
+      ensemble ? std::string(UGVWATCH_SOURCE_DIR) + "/models/laser-ensemble.txt" : model_path();
+  const std::vector<std::string> sets = {"laser_model.path=\"" + model + "\""};
   auto loaded = config::load_config(fs::path(UGVWATCH_SOURCE_DIR) / "config" / "ugvwatch.toml", sets);
   if (!loaded) {
     state.SkipWithError(loaded.error_text().c_str());
@@ -211,8 +215,10 @@ void BM_ReplayShippedConfigCamera(benchmark::State& state) {
     state.counters["with_frame"] = static_cast<double>(paired);
   }
   cv::setNumThreads(opencv_threads);
-  state.SetLabel("shipped config/ugvwatch.toml, 60 s gym_moving recording with 30 fps frames, --replay-speed 0, "
-                 "OpenCV's pool off as in ugvwatchd, wall time with startup");
+  state.SetLabel(std::string("shipped config/ugvwatch.toml, ") +
+                 (ensemble ? "the shipped ensemble" : "the shipped boosted model") +
+                 ", 60 s gym_moving recording with 30 fps frames, --replay-speed 0, OpenCV's pool off as in "
+                 "ugvwatchd, wall time with startup");
 }
 
 // A 60 s recording replayed pass after pass at full speed for UGVWATCH_SOAK_SECONDS (default
@@ -266,5 +272,10 @@ BENCHMARK(BM_LiveLatency)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime(
 BENCHMARK(BM_LiveLatencyCamera)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK(BM_ReplayThroughput)->Iterations(3)->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReplayThroughputCamera)->Iterations(3)->UseManualTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ReplayShippedConfigCamera)->Iterations(3)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReplayShippedConfigCamera)
+    ->Arg(0)
+    ->Arg(1)
+    ->Iterations(3)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReplaySoak)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);

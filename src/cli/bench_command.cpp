@@ -68,10 +68,16 @@ class MarkdownReporter : public benchmark::BenchmarkReporter {
           clusters, rois->cpu_ns / 1e6, rois->wall_ns / 1e6, full->cpu_ns / 1e6, full->wall_ns / 1e6,
           full->cpu_ns / rois->cpu_ns, full->wall_ns / rois->wall_ns);
     }
-    if (const auto* replay = find("BM_ReplayShippedConfigCamera"); replay != nullptr) {
+    for (const auto& [arg, model] :
+         {std::pair{"0", "the shipped boosted model"}, std::pair{"1", "the shipped ensemble"}}) {
+      const auto* replay = find(std::string("BM_ReplayShippedConfigCamera/") + arg);
+      if (replay == nullptr) continue;
       if (const auto it = replay->counters.find("scans_per_s"); it != replay->counters.end()) {
-        lines += fmt::format("- replay with camera frames, shipped configuration: {:.0f} scans/s wall, startup included\n",
-                             it->second);
+        lines += fmt::format(
+            "- replay with camera frames, shipped configuration, {}: {:.0f} scans/s wall, startup included "
+            "(the "
+            "goal: 1200 with the boosted model)\n",
+            model, it->second);
       }
     }
     if (const auto* mqtt = find("BM_MqttLatencyAgainstUdp"); mqtt != nullptr && has(*mqtt, "mqtt_p99_ms")) {
