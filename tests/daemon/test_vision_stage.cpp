@@ -32,6 +32,21 @@ bool opencv_splits_work() {
   return calls > 1;
 }
 
+// A frame of blurred noise: texture for HOG, the same for the same seed.
+Frame textured_frame(cv::Size size, std::uint64_t seq, int seed) {
+  Frame frame;
+  frame.seq = seq;
+  frame.width = size.width;
+  frame.height = size.height;
+  frame.stride = size.width;
+  frame.pixels.resize(static_cast<std::size_t>(size.area()));
+  cv::Mat pixels(size, CV_8UC1, frame.pixels.data());
+  cv::RNG rng(seed);
+  rng.fill(pixels, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(pixels, pixels, {0, 0}, 1.5);
+  return frame;
+}
+
 }  // namespace
 
 TEST_CASE("vision stage: its helper threads leave OpenCV's process-wide thread count as it was",
@@ -79,17 +94,9 @@ TEST_CASE("vision stage: a frame paired with a second scan reuses the regions th
                                          wiring::vision_options({}));
   daemon::VisionStage stage(std::move(detector), calibration, 1);
 
-  Frame frame;
-  frame.seq = 7;
+  Frame frame = textured_frame(size, 7, 5);
   frame.host_ns = 1'000'000'000;
-  frame.width = size.width;
-  frame.height = size.height;
-  frame.stride = size.width;
-  frame.pixels.resize(static_cast<std::size_t>(size.area()));
   cv::Mat pixels(size, CV_8UC1, frame.pixels.data());
-  cv::RNG rng(5);
-  rng.fill(pixels, cv::RNG::UNIFORM, 0, 256);
-  cv::GaussianBlur(pixels, pixels, {0, 0}, 1.5);
 
   const auto cluster_at = [](double x, double y) {
     return laser::LaserDetection{laser::make_cluster({0, 1, 2}, {{x, y - 0.15}, {x - 0.05, y}, {x, y + 0.15}}), 1.0, 0.9};
@@ -139,16 +146,7 @@ TEST_CASE("vision stage: the laser's half runs beside it on the calling thread, 
   daemon::VisionStage stage(detector(), calibration, 1);
   daemon::VisionStage reference(detector(), calibration, 0);
 
-  Frame frame;
-  frame.seq = 3;
-  frame.width = size.width;
-  frame.height = size.height;
-  frame.stride = size.width;
-  frame.pixels.resize(static_cast<std::size_t>(size.area()));
-  cv::Mat pixels(size, CV_8UC1, frame.pixels.data());
-  cv::RNG rng(11);
-  rng.fill(pixels, cv::RNG::UNIFORM, 0, 256);
-  cv::GaussianBlur(pixels, pixels, {0, 0}, 1.5);
+  const Frame frame = textured_frame(size, 3, 11);
 
   std::vector<laser::LaserDetection> detections;
   for (const double x : {3.0, 4.5, 6.0, 8.0})
