@@ -342,15 +342,17 @@ void Pipeline::run_camera_stage(const Scan& scan, const Frame& frame) {
     what = "unknown exception";
   }
   scored_scan_ = nullptr;
+  if (!what.empty()) {
+    p_camera_.assign(detections_.size(), std::nullopt);
+    if (vision_errors_++ % 100 == 0) spdlog::error("camera stage failed, cycle run laser-only: {}", what);
+    std::lock_guard lock(error_mutex_);
+    last_vision_error_ = std::move(what);
+  }
   // A stage that broke its word and never ran the laser's half leaves it to this thread.
   if (!laser_scored_) laser_->classify(scan, detections_);
-  // The laser's failure is the cycle's, as when the camera is off.
+  // The laser's failure is the cycle's, as when the camera is off; a camera failure of the same
+  // cycle is counted above all the same.
   if (laser_error_) std::rethrow_exception(std::exchange(laser_error_, nullptr));
-  if (what.empty()) return;
-  p_camera_.assign(detections_.size(), std::nullopt);
-  if (vision_errors_++ % 100 == 0) spdlog::error("camera stage failed, cycle run laser-only: {}", what);
-  std::lock_guard lock(error_mutex_);
-  last_vision_error_ = std::move(what);
 }
 
 void Pipeline::score_laser_alongside() {
