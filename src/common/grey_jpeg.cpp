@@ -60,7 +60,7 @@ Decoded decode_into(const std::uint8_t* data, std::size_t size, ImageSize expect
   jpeg_mem_src(&info, data, static_cast<unsigned long>(size));
   jpeg_read_header(&info, TRUE);
   *found = {static_cast<int>(info.image_width), static_cast<int>(info.image_height)};
-  if (out == nullptr || *found != expected) {
+  if (*found != expected) {
     jpeg_destroy_decompress(&info);
     return Decoded::other_size;
   }
@@ -107,16 +107,6 @@ std::string size_text(ImageSize s) {
 }
 
 }  // namespace
-
-Result<ImageSize> jpeg_size(std::span<const std::uint8_t> jpeg) {
-  if (jpeg.empty()) return error_message("no JPEG data");
-  JpegErrors errors;
-  prepare(errors);
-  ImageSize found;
-  if (decode_into(jpeg.data(), jpeg.size(), {}, nullptr, 0, errors, &found) == Decoded::failed)
-    return error_message(errors.message);
-  return found;
-}
 
 Status decode_grey_jpeg(std::span<const std::uint8_t> jpeg, ImageSize expected, std::uint8_t* out,
                         std::size_t stride) {

@@ -38,9 +38,6 @@ TEST_CASE("grey JPEG: decoding gives OpenCV's grey pixels, for grey and colour J
     const auto jpeg = opencv_jpeg(picture(72, 40, channels));
     const cv::Mat expected = cv::imdecode(jpeg, cv::IMREAD_GRAYSCALE);
     REQUIRE(expected.size() == cv::Size(72, 40));
-    const auto size = jpeg_size(jpeg);
-    REQUIRE(size.ok());
-    CHECK(*size == ImageSize{72, 40});
 
     // Into rows wider than the picture, as a frame with padding has them; the padding is left alone.
     const std::size_t stride = 80;
@@ -88,7 +85,6 @@ TEST_CASE("grey JPEG: what is not a whole JPEG of the expected size is refused, 
   const auto not_jpeg = decode_grey_jpeg(garbage, {64, 48}, out.data(), 64);
   REQUIRE_FALSE(not_jpeg.ok());
   CHECK_THAT(not_jpeg.error_text(), Catch::Contains("JPEG"));
-  CHECK_FALSE(jpeg_size(garbage).ok());
 
   // Cut off in the middle of its entropy-coded data: libjpeg would fill the rest with grey.
   const std::vector<std::uint8_t> cut(jpeg.begin(),

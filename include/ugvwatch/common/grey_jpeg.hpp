@@ -19,9 +19,6 @@ struct ImageSize {
   friend bool operator==(const ImageSize&, const ImageSize&) = default;
 };
 
-// The size a JPEG's header gives, or why the bytes are no JPEG.
-[[nodiscard]] Result<ImageSize> jpeg_size(std::span<const std::uint8_t> jpeg);
-
 // Decodes `jpeg` to grey (a colour JPEG gives its luma, as libjpeg computes it) into `out`,
 // `stride` bytes from row to row, when its size is `expected`; otherwise, or when libjpeg cannot
 // decode it, an error that says why (its size, or libjpeg's own reason). Data that ends early or
